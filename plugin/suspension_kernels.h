@@ -1,0 +1,488 @@
+// LBFS: pair interactions of a dense frictional suspension, as pure functions.
+//
+// No LAMMPS here. The pair style `granular/suspension` and the fix `wall/suspension` convert
+// LAMMPS arrays to these small value types, call `evaluate_pair` / `evaluate_wall` and scatter
+// the result. Every formula is written out in docs/pair_granular_suspension.md; the check values
+// are in tests/pair/test_suspension_kernels.cpp.
+//
+// Conventions (sphere 1 = LAMMPS atom i, sphere 2 = atom j):
+//   d = x1 - x2, r = |d|, n = d / r points from 2 to 1, gap h = r - a1 - a2, overlap = -h;
+//   u = v1 - v2; normal velocity v_n = u . n (< 0 when approaching);
+//   f1 is the force on sphere 1, the force on sphere 2 is -f1; t1, t2 are the torques.
+// For a wall, sphere 2 is a plane at rest and n is the plane's normal pointing into the box.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace lbfs::suspension {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+inline Vec3 operator+(const Vec3 &a, const Vec3 &b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3 operator-(const Vec3 &a, const Vec3 &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3 operator-(const Vec3 &a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3 operator*(double s, const Vec3 &a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3 &a, const Vec3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+// part of a normal to the unit vector n
+inline Vec3 tangential_part(const Vec3 &a, const Vec3 &n) { return a - dot(a, n) * n; }
+
+// ------------------------------------------------------------------------------------------
+// Sub-model registration table: one row per choice of each slot. The pair style and the wall
+// fix parse keywords against it (`slot name coeff...`), so the table is the single list of
+// what exists, how many coefficients each takes, how much history it keeps and whether it
+// acts beyond contact (which decides the neighbour request).
+// ------------------------------------------------------------------------------------------
+enum class Slot { Normal, Damping, Tangential, Rolling, Lubrication, Repulsion };
+
+struct SubModelInfo {
+  Slot slot;
+  const char *keyword;    // slot keyword in pair_coeff
+  const char *name;       // model name ("" = the model takes its coefficients directly)
+  int ncoeff;             // numeric coefficients after the name
+  int history;            // doubles of per-contact history
+  bool beyond_contact;    // acts at positive gaps
+  const char *coeffs;     // names of the coefficients, for error messages and docs
+};
+
+inline constexpr SubModelInfo kSubModels[] = {
+    {Slot::Normal, "normal", "hooke", 1, 0, false, "k_n"},
+    {Slot::Normal, "normal", "hertz", 1, 0, false, "k_n"},
+    {Slot::Damping, "damping", "none", 0, 0, false, ""},
+    {Slot::Damping, "damping", "gamma", 1, 0, false, "gamma_n"},
+    {Slot::Damping, "damping", "restitution", 1, 0, false, "e"},
+    {Slot::Tangential, "tangential", "none", 0, 0, false, ""},
+    {Slot::Tangential, "tangential", "linear_history", 3, 3, false, "k_t gamma_t mu"},
+    {Slot::Rolling, "rolling", "none", 0, 0, false, ""},
+    {Slot::Rolling, "rolling", "sds", 3, 3, false, "k_r gamma_r mu_r"},
+    {Slot::Lubrication, "lubrication", "none", 0, 0, false, ""},
+    {Slot::Lubrication, "lubrication", "jeffrey_onishi", 4, 0, true,
+     "delta cut_n cut_t cut_r"},
+    {Slot::Repulsion, "repulsion", "none", 0, 0, false, ""},
+    {Slot::Repulsion, "repulsion", "screened", 3, 0, true, "F_R lambda cut"},
+};
+
+// index into kSubModels, or -1
+inline int find_submodel(const char *keyword, const char *name)
+{
+  int i = 0;
+  for (const auto &m : kSubModels) {
+    if (std::strcmp(m.keyword, keyword) == 0 && std::strcmp(m.name, name) == 0) return i;
+    ++i;
+  }
+  return -1;
+}
+
+// ------------------------------------------------------------------------------------------
+// Normal contact: linear spring-dashpot (hooke) or Hertz, both with a linear dashpot.
+//   hooke: F_n = k_n delta - gamma v_n
+//   hertz: F_n = sqrt(a_eff delta) (k_n delta - gamma v_n),  a_eff = a1 a2 / (a1 + a2)
+// gamma is either given ("gamma", force per velocity, one value for every pair as the authors
+// use) or derived from a restitution coefficient e and the pair's effective mass (hooke only):
+//   gamma = 2 sqrt(m_eff k_n) zeta,  zeta = -ln e / sqrt(pi^2 + ln^2 e),
+// for which a binary collision ends (overlap back to zero) with v_out = e v_in exactly.
+// ------------------------------------------------------------------------------------------
+enum class NormalModel { Hooke, Hertz };
+enum class DampingModel { None, Gamma, Restitution };
+
+struct NormalParams {
+  NormalModel model = NormalModel::Hooke;
+  double kn = 0.0;
+  DampingModel damping = DampingModel::None;
+  double damp = 0.0;    // gamma_n (Gamma) or e (Restitution)
+};
+
+inline double restitution_damping_ratio(double e)
+{
+  if (e >= 1.0) return 0.0;
+  if (e <= 0.0) return 1.0;
+  const double le = std::log(e);
+  return -le / std::sqrt(kPi * kPi + le * le);
+}
+
+inline double normal_damping_coefficient(const NormalParams &p, double meff)
+{
+  switch (p.damping) {
+    case DampingModel::None:
+      return 0.0;
+    case DampingModel::Gamma:
+      return p.damp;
+    case DampingModel::Restitution:
+      return 2.0 * std::sqrt(meff * p.kn) * restitution_damping_ratio(p.damp);
+  }
+  return 0.0;
+}
+
+struct NormalResult {
+  double fn = 0.0;         // along n on sphere 1 (positive = repulsive), dashpot included
+  double energy = 0.0;     // elastic energy stored in the spring
+};
+
+// overlap > 0 in contact; vn = u . n; a_eff = a1 a2/(a1 + a2) (a for a wall)
+inline NormalResult normal_force(const NormalParams &p, double overlap, double vn, double a_eff,
+                                 double meff)
+{
+  NormalResult out;
+  if (overlap <= 0.0) return out;
+  const double gamma = normal_damping_coefficient(p, meff);
+  if (p.model == NormalModel::Hooke) {
+    out.fn = p.kn * overlap - gamma * vn;
+    out.energy = 0.5 * p.kn * overlap * overlap;
+  } else {
+    const double s = std::sqrt(a_eff * overlap);
+    out.fn = s * (p.kn * overlap - gamma * vn);
+    out.energy = 0.4 * p.kn * s * overlap * overlap;
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------
+// Tangential: linear spring with history xi (elastic displacement), optional dashpot, Coulomb
+// cap |F_t| <= mu |F_n| (F_n the normal contact force, dashpot included). Each updating step:
+// xi is projected onto the current tangent plane, then xi += v_t dt. On sliding the spring is
+// rescaled so that it alone (with the dashpot) gives the capped force: xi = -(F_t + g v_t)/k_t.
+// ------------------------------------------------------------------------------------------
+struct TangentialParams {
+  bool enabled = false;
+  double kt = 0.0, gammat = 0.0, mu = 0.0;
+};
+
+struct TangentialResult {
+  Vec3 force;            // on sphere 1
+  bool sliding = false;
+};
+
+inline TangentialResult tangential_force(const TangentialParams &p, double *xi, const Vec3 &n,
+                                         const Vec3 &vt, double fn_abs, double dt, bool update)
+{
+  TangentialResult out;
+  if (!p.enabled) return out;
+  Vec3 s{xi[0], xi[1], xi[2]};
+  if (update) s = tangential_part(s, n) + dt * vt;
+  Vec3 f = -(p.kt * s) - p.gammat * vt;
+  const double fcap = p.mu * fn_abs;
+  const double fmag = norm(f);
+  if (fmag > fcap) {
+    out.sliding = true;
+    f = (fmag > 0.0) ? (fcap / fmag) * f : Vec3{};
+    if (p.kt > 0.0) s = (-1.0 / p.kt) * (f + p.gammat * vt);
+  }
+  if (update) {
+    xi[0] = s.x;
+    xi[1] = s.y;
+    xi[2] = s.z;
+  }
+  out.force = f;
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------
+// Rolling resistance ("sds": spring-dashpot-slider on the rolling displacement), optional.
+//   v_r = a_eff (w1 - w2) x n,  F_r = -k_r xi_r - g_r v_r capped at mu_r |F_n|,
+//   torque t1 = a_eff n x F_r, t2 = -t1 (no net force).
+// ------------------------------------------------------------------------------------------
+struct RollingParams {
+  bool enabled = false;
+  double kr = 0.0, gammar = 0.0, mur = 0.0;
+};
+
+inline Vec3 rolling_torque(const RollingParams &p, double *xi, const Vec3 &n, const Vec3 &w1,
+                           const Vec3 &w2, double a_eff, double fn_abs, double dt, bool update)
+{
+  if (!p.enabled) return {};
+  TangentialParams tp;
+  tp.enabled = true;
+  tp.kt = p.kr;
+  tp.gammat = p.gammar;
+  tp.mu = p.mur;
+  const Vec3 vr = a_eff * cross(w1 - w2, n);
+  const TangentialResult r = tangential_force(tp, xi, n, vr, fn_abs, dt, update);
+  return a_eff * cross(n, r.force);
+}
+
+// ------------------------------------------------------------------------------------------
+// Lubrication: leading Jeffrey-Onishi terms for unequal spheres (beta = a2/a1,
+// abar = (a1 + a2)/2, alpha = pi mu_f abar, B4 = (1 + beta)^4):
+//   X_A   = 6 alpha 4 beta^2/B4 * S_N,           S_N = abar/h~ - abar/h_c  (subtracted)
+//                                                S_N = abar/h~             (full, h < cut_n)
+//   Y_A   = 6 alpha 8 beta (2 + beta + 2 beta^2)/(15 B4) * L_T
+//   Y_B1  = 4 alpha abar (-4 beta (4 + beta))/(5 B4) * L_T
+//   Y_B2  = 4 alpha abar 4 beta (4 beta^2 + beta)/(5 B4) * L_T
+//   Y_C11 = 8 alpha abar^2 16 beta/(5 B4) * L_R,  Y_C12 = Y_C21 = ... 4 beta^2/(5 B4) * L_R,
+//   Y_C22 = 8 alpha abar^2 16 beta^3/(5 B4) * L_R
+// with L_m = ln(h_c/h~) (subtracted, h_c = max(h, cut_m)) or ln(abar/h~) (full, h < cut_m).
+// Regularised gap h~ = max(h, delta) ("max", the authors') or max(h, 0) + delta ("shift",
+// LF_DEM's xi -> xi + delta). In contact the terms stay on, saturated (contact on), or vanish
+// (contact off). Every resistance is multiplied by `prefactor`.
+//   F1 = -X_A (u.n) n - Y_A u_perp - Y_B1 (w1 x n) + Y_B2 (w2 x n),  F2 = -F1
+//   T1 =  Y_B1 (u x n) - Y_C11 w1_perp - Y_C12 w2_perp
+//   T2 = -Y_B2 (u x n) - Y_C21 w1_perp - Y_C22 w2_perp
+// Sphere-plane (plane at rest): alpha = pi mu_f a, X_A = 6 alpha S_N (abar -> a),
+//   Y_A = 6 alpha (8/15) L_T, Y_B1 = 4 alpha a (-1/5) L_T, Y_C11 = 8 alpha a^2 (2/5) L_R.
+// ------------------------------------------------------------------------------------------
+enum class LubForm { Subtracted, Full };
+enum class LubRegularisation { Max, Shift };
+
+struct LubricationParams {
+  bool enabled = false;
+  double delta = 1e-3;
+  double cut_n = 0.67, cut_t = 0.5, cut_r = 0.43;
+  LubForm form = LubForm::Subtracted;
+  LubRegularisation reg = LubRegularisation::Max;
+  bool in_contact = true;
+  double prefactor = 1.0;
+  double reach() const { return enabled ? std::max(cut_n, std::max(cut_t, cut_r)) : 0.0; }
+};
+
+struct LubricationResistances {
+  double XA = 0.0, YA = 0.0, YB1 = 0.0, YB2 = 0.0;
+  double YC11 = 0.0, YC12 = 0.0, YC21 = 0.0, YC22 = 0.0;
+};
+
+// the three gap functions S_N, L_T, L_R for length scale `ell` (abar or a)
+struct LubricationGapTerms {
+  double sn = 0.0, lt = 0.0, lr = 0.0;
+};
+
+inline LubricationGapTerms lubrication_gap_terms(const LubricationParams &p, double ell, double h)
+{
+  LubricationGapTerms g;
+  if (!p.enabled) return g;
+  if (h <= 0.0 && !p.in_contact) return g;
+  const double ht = (p.reg == LubRegularisation::Max) ? std::max(h, p.delta)
+                                                      : std::max(h, 0.0) + p.delta;
+  if (p.form == LubForm::Subtracted) {
+    g.sn = ell / ht - ell / std::max(ht, std::max(h, p.cut_n));
+    g.lt = std::log(std::max(ht, std::max(h, p.cut_t)) / ht);
+    g.lr = std::log(std::max(ht, std::max(h, p.cut_r)) / ht);
+  } else {
+    if (h < p.cut_n) g.sn = ell / ht;
+    if (h < p.cut_t) g.lt = std::log(ell / ht);
+    if (h < p.cut_r) g.lr = std::log(ell / ht);
+  }
+  return g;
+}
+
+inline LubricationResistances lubrication_resistances(const LubricationParams &p, double mu_f,
+                                                      double a1, double a2, double h)
+{
+  LubricationResistances r;
+  const double abar = 0.5 * (a1 + a2);
+  const LubricationGapTerms g = lubrication_gap_terms(p, abar, h);
+  if (g.sn == 0.0 && g.lt == 0.0 && g.lr == 0.0) return r;
+  const double beta = a2 / a1;
+  const double b1 = 1.0 + beta;
+  const double b4 = b1 * b1 * b1 * b1;
+  const double alpha = kPi * mu_f * abar * p.prefactor;
+  r.XA = 6.0 * alpha * 4.0 * beta * beta / b4 * g.sn;
+  r.YA = 6.0 * alpha * 8.0 * beta * (2.0 + beta + 2.0 * beta * beta) / (15.0 * b4) * g.lt;
+  r.YB1 = 4.0 * alpha * abar * (-4.0 * beta * (4.0 + beta)) / (5.0 * b4) * g.lt;
+  r.YB2 = 4.0 * alpha * abar * 4.0 * beta * (4.0 * beta * beta + beta) / (5.0 * b4) * g.lt;
+  const double c = 8.0 * alpha * abar * abar / (5.0 * b4) * g.lr;
+  r.YC11 = c * 16.0 * beta;
+  r.YC12 = r.YC21 = c * 4.0 * beta * beta;
+  r.YC22 = c * 16.0 * beta * beta * beta;
+  return r;
+}
+
+inline LubricationResistances lubrication_resistances_wall(const LubricationParams &p,
+                                                           double mu_f, double a, double h)
+{
+  LubricationResistances r;
+  const LubricationGapTerms g = lubrication_gap_terms(p, a, h);
+  const double alpha = kPi * mu_f * a * p.prefactor;
+  r.XA = 6.0 * alpha * g.sn;
+  r.YA = 6.0 * alpha * (8.0 / 15.0) * g.lt;
+  r.YB1 = 4.0 * alpha * a * (-1.0 / 5.0) * g.lt;
+  r.YC11 = 8.0 * alpha * a * a * (2.0 / 5.0) * g.lr;
+  return r;
+}
+
+struct PairForces {
+  Vec3 f1, t1, t2;
+};
+
+// u = v1 - v2, n from 2 to 1. For a wall pass w2 = 0 and resistances from the _wall variant.
+inline PairForces lubrication_forces(const LubricationResistances &r, const Vec3 &n,
+                                     const Vec3 &u, const Vec3 &w1, const Vec3 &w2)
+{
+  PairForces out;
+  const Vec3 uperp = tangential_part(u, n);
+  const Vec3 w1perp = tangential_part(w1, n);
+  const Vec3 w2perp = tangential_part(w2, n);
+  const Vec3 uxn = cross(u, n);
+  out.f1 = -(r.XA * dot(u, n)) * n - r.YA * uperp - r.YB1 * cross(w1, n) + r.YB2 * cross(w2, n);
+  out.t1 = r.YB1 * uxn - r.YC11 * w1perp - r.YC12 * w2perp;
+  out.t2 = -(r.YB2 * uxn) - r.YC21 * w1perp - r.YC22 * w2perp;
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------
+// Screened (double-layer) repulsion along n: F_R exp(-h/lambda) for 0 < h < cut, F_R in
+// contact. Its potential F_R lambda exp(-h/lambda) (h > 0), F_R (lambda - h) (h <= 0).
+// ------------------------------------------------------------------------------------------
+struct RepulsionParams {
+  bool enabled = false;
+  double fr = 0.0, lambda = 1.0, cut = 0.0;
+  double reach() const { return enabled ? cut : 0.0; }
+};
+
+inline double repulsion_force(const RepulsionParams &p, double h)
+{
+  if (!p.enabled || h >= p.cut) return 0.0;
+  return (h <= 0.0) ? p.fr : p.fr * std::exp(-h / p.lambda);
+}
+
+inline double repulsion_energy(const RepulsionParams &p, double h)
+{
+  if (!p.enabled || h >= p.cut) return 0.0;
+  return (h <= 0.0) ? p.fr * (p.lambda - h) : p.fr * p.lambda * std::exp(-h / p.lambda);
+}
+
+// ------------------------------------------------------------------------------------------
+// The whole model for one type pair, and the one place where the order of evaluation is
+// written: repulsion, lubrication, then (in contact) normal, tangential, rolling.
+// ------------------------------------------------------------------------------------------
+struct PairModel {
+  NormalParams normal;
+  TangentialParams tangential;
+  RollingParams rolling;
+  LubricationParams lubrication;
+  RepulsionParams repulsion;
+
+  // how far beyond contact (gap) any sub-model acts
+  double reach() const { return std::max(lubrication.reach(), repulsion.reach()); }
+  bool beyond_contact() const { return reach() > 0.0; }
+  // history layout: [0..2] tangential spring, [3..5] rolling spring
+  static constexpr int kHistory = 6;
+};
+
+struct PairInput {
+  double a1 = 0.0, a2 = 0.0;
+  Vec3 d;            // x1 - x2
+  Vec3 v1, v2, w1, w2;
+  double meff = 0.0;    // m1 m2/(m1 + m2); m1 for a wall
+};
+
+struct PairOutput {
+  Vec3 f1, t1, t2;
+  double gap = 0.0;
+  bool touching = false;
+  double fn_contact = 0.0;    // normal contact force (dashpot included), along n
+  Vec3 ft;                    // tangential contact force on 1
+  double f_repulsion = 0.0;   // along n
+  Vec3 f_lubrication;         // on 1
+  double energy = 0.0;        // elastic normal + repulsion (conservative parts)
+};
+
+// history: PairModel::kHistory doubles, zeroed by the caller when the contact opens
+// (evaluate_pair itself zeroes it when it finds no contact)
+inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double mu_f,
+                                double *history, double dt, bool update)
+{
+  PairOutput out;
+  const double r = norm(in.d);
+  const Vec3 n = (1.0 / r) * in.d;
+  const double h = r - in.a1 - in.a2;
+  out.gap = h;
+  const Vec3 u = in.v1 - in.v2;
+
+  if (m.repulsion.enabled) {
+    out.f_repulsion = repulsion_force(m.repulsion, h);
+    out.energy += repulsion_energy(m.repulsion, h);
+    out.f1 = out.f_repulsion * n;
+  }
+  if (m.lubrication.enabled) {
+    const LubricationResistances res = lubrication_resistances(m.lubrication, mu_f, in.a1, in.a2, h);
+    const PairForces lf = lubrication_forces(res, n, u, in.w1, in.w2);
+    out.f_lubrication = lf.f1;
+    out.f1 = out.f1 + lf.f1;
+    out.t1 = lf.t1;
+    out.t2 = lf.t2;
+  }
+  if (h >= 0.0) {
+    if (history)
+      for (int k = 0; k < PairModel::kHistory; ++k) history[k] = 0.0;
+    return out;
+  }
+  out.touching = true;
+  const double a_eff = in.a1 * in.a2 / (in.a1 + in.a2);
+  const double vn = dot(u, n);
+  const NormalResult nr = normal_force(m.normal, -h, vn, a_eff, in.meff);
+  out.fn_contact = nr.fn;
+  out.energy += nr.energy;
+  out.f1 = out.f1 + nr.fn * n;
+  const double fn_abs = std::fabs(nr.fn);
+
+  // relative velocity of the contact points (contact point of 1 at -a1 n, of 2 at +a2 n)
+  const Vec3 vt = tangential_part(u, n) - cross(in.a1 * in.w1 + in.a2 * in.w2, n);
+  const TangentialResult tr = tangential_force(m.tangential, history, n, vt, fn_abs, dt, update);
+  out.ft = tr.force;
+  out.f1 = out.f1 + tr.force;
+  const Vec3 ftxn = cross(tr.force, n);
+  out.t1 = out.t1 + in.a1 * ftxn;
+  out.t2 = out.t2 + in.a2 * ftxn;
+
+  if (m.rolling.enabled) {
+    const Vec3 tr1 =
+        rolling_torque(m.rolling, history + 3, n, in.w1, in.w2, a_eff, fn_abs, dt, update);
+    out.t1 = out.t1 + tr1;
+    out.t2 = out.t2 - tr1;
+  }
+  return out;
+}
+
+// Sphere against a plane at rest. n = unit normal of the plane pointing towards the sphere,
+// h = distance of the centre from the plane minus a. in.a2, in.v2, in.w2 are ignored.
+inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const Vec3 &n, double h,
+                                double mu_f, double *history, double dt, bool update)
+{
+  PairOutput out;
+  out.gap = h;
+  const Vec3 u = in.v1;
+  const Vec3 zero{};
+  if (m.repulsion.enabled) {
+    out.f_repulsion = repulsion_force(m.repulsion, h);
+    out.energy += repulsion_energy(m.repulsion, h);
+    out.f1 = out.f_repulsion * n;
+  }
+  if (m.lubrication.enabled) {
+    const LubricationResistances res = lubrication_resistances_wall(m.lubrication, mu_f, in.a1, h);
+    const PairForces lf = lubrication_forces(res, n, u, in.w1, zero);
+    out.f_lubrication = lf.f1;
+    out.f1 = out.f1 + lf.f1;
+    out.t1 = lf.t1;
+  }
+  if (h >= 0.0) {
+    if (history)
+      for (int k = 0; k < PairModel::kHistory; ++k) history[k] = 0.0;
+    return out;
+  }
+  out.touching = true;
+  const double vn = dot(u, n);
+  const NormalResult nr = normal_force(m.normal, -h, vn, in.a1, in.meff);
+  out.fn_contact = nr.fn;
+  out.energy += nr.energy;
+  out.f1 = out.f1 + nr.fn * n;
+  const double fn_abs = std::fabs(nr.fn);
+  const Vec3 vt = tangential_part(u, n) - cross(in.a1 * in.w1, n);
+  const TangentialResult tr = tangential_force(m.tangential, history, n, vt, fn_abs, dt, update);
+  out.ft = tr.force;
+  out.f1 = out.f1 + tr.force;
+  out.t1 = out.t1 + in.a1 * cross(tr.force, n);
+  if (m.rolling.enabled)
+    out.t1 = out.t1 + rolling_torque(m.rolling, history + 3, n, in.w1, zero, in.a1, fn_abs, dt,
+                                     update);
+  return out;
+}
+
+}    // namespace lbfs::suspension
