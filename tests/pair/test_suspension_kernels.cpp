@@ -1,0 +1,492 @@
+// Analytic tests of plugin/suspension_kernels.h (no LAMMPS).
+// Expectations: the check values of shared/reference/suspension-model.md (their closed forms
+// to 1e-12 relative, the printed decimals to half a unit of their last digit, which is below
+// 1e-6 relative for all but the shear values), conservation laws and the analytic linear
+// spring-dashpot collision.
+#include "suspension_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace lbfs::suspension;
+
+namespace {
+
+constexpr double kPiL = kPi;
+
+LubricationParams authors_lubrication(LubForm form)
+{
+  LubricationParams p;
+  p.enabled = true;
+  p.delta = 1e-3;
+  p.cut_n = 0.67;
+  p.cut_t = 0.5;
+  p.cut_r = 0.43;
+  p.form = form;
+  return p;
+}
+
+// relative closeness helper
+::testing::AssertionResult near_rel(double got, double want, double rel)
+{
+  if (std::fabs(got - want) <= rel * std::fabs(want)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "got " << got << " want " << want << " rel err " << std::fabs(got - want) / std::fabs(want)
+         << " > " << rel;
+}
+
+// the authors' contact constants: k_n = 4000, k_t = 0.2 k_n, gamma = sqrt(mbar k_n) with mbar
+// the mass of a particle of the mean radius 1.1 (rho = 1), mu = 1
+PairModel authors_contact()
+{
+  PairModel m;
+  m.normal.model = NormalModel::Hooke;
+  m.normal.kn = 4000.0;
+  m.normal.damping = DampingModel::Gamma;
+  const double mbar = 4.0 / 3.0 * kPiL * 1.1 * 1.1 * 1.1;
+  m.normal.damp = std::sqrt(mbar * 4000.0);
+  m.tangential.enabled = true;
+  m.tangential.kt = 800.0;
+  m.tangential.gammat = 0.0;
+  m.tangential.mu = 1.0;
+  return m;
+}
+
+}    // namespace
+
+// ---------------------------------------------------------------- lubrication scalars
+
+TEST(SuspensionLubrication, SqueezeEqualSpheres)
+{
+  const auto sub = lubrication_resistances(authors_lubrication(LubForm::Subtracted), 1.0, 1, 1, 0.01);
+  const auto full = lubrication_resistances(authors_lubrication(LubForm::Full), 1.0, 1, 1, 0.01);
+  EXPECT_TRUE(near_rel(full.XA, 1.5 * kPiL / 0.01, 1e-12));
+  EXPECT_TRUE(near_rel(sub.XA, 1.5 * kPiL * (100.0 - 1.0 / 0.67), 1e-12));
+  EXPECT_NEAR(full.XA, 471.2389, 0.5e-4);
+  EXPECT_NEAR(sub.XA, 464.2055, 0.5e-4);
+}
+
+TEST(SuspensionLubrication, SqueezeUnequalSpheres)
+{
+  const auto sub = lubrication_resistances(authors_lubrication(LubForm::Subtracted), 1.0, 1, 1.2, 0.01);
+  const auto full = lubrication_resistances(authors_lubrication(LubForm::Full), 1.0, 1, 1.2, 0.01);
+  // equivalent form 6 pi mu a1 2 beta^2/(1+beta)^3 (1/xi - 1/xi_c), xi = h/abar
+  const double beta = 1.2, abar = 1.1;
+  const double pre = 6.0 * kPiL * 2.0 * beta * beta / std::pow(1.0 + beta, 3);
+  EXPECT_TRUE(near_rel(full.XA, pre * abar / 0.01, 1e-12));
+  EXPECT_TRUE(near_rel(sub.XA, pre * (abar / 0.01 - abar / 0.67), 1e-12));
+  EXPECT_NEAR(full.XA, 560.8132, 0.5e-4);
+  EXPECT_NEAR(sub.XA, 552.4429, 0.5e-4);
+}
+
+TEST(SuspensionLubrication, ShearEqualSpheres)
+{
+  const auto sub = lubrication_resistances(authors_lubrication(LubForm::Subtracted), 1.0, 1, 1, 0.01);
+  const auto full = lubrication_resistances(authors_lubrication(LubForm::Full), 1.0, 1, 1, 0.01);
+  EXPECT_TRUE(near_rel(full.YA, kPiL * std::log(100.0), 1e-12));
+  EXPECT_TRUE(near_rel(sub.YA, kPiL * std::log(50.0), 1e-12));
+  EXPECT_NEAR(full.YA, 14.4676, 0.5e-4);
+  EXPECT_NEAR(sub.YA, 12.2900, 0.5e-4);
+}
+
+TEST(SuspensionLubrication, SphereWallSqueeze)
+{
+  const auto sub = lubrication_resistances_wall(authors_lubrication(LubForm::Subtracted), 1.0, 1, 0.01);
+  const auto full = lubrication_resistances_wall(authors_lubrication(LubForm::Full), 1.0, 1, 0.01);
+  EXPECT_TRUE(near_rel(full.XA, 6.0 * kPiL / 0.01, 1e-12));
+  EXPECT_NEAR(full.XA, 1884.96, 0.5e-2);
+  EXPECT_NEAR(sub.XA, 1856.822, 0.5e-3);
+}
+
+TEST(SuspensionLubrication, SphereWallIsLargeSphereLimit)
+{
+  // a plane is the limit a2 -> infinity of the sphere-sphere resistances
+  const auto p = authors_lubrication(LubForm::Subtracted);
+  const auto w = lubrication_resistances_wall(p, 1.0, 1.0, 0.02);
+  const auto s = lubrication_resistances(p, 1.0, 1.0, 1e7, 0.02);
+  // the sphere-sphere form with abar ~ a2/2 puts abar into the cutoff subtraction of X_A only
+  // through abar/h~ - abar/h_c, identical in ratio; the limits agree to O(1/beta)
+  EXPECT_TRUE(near_rel(s.XA, w.XA, 1e-6));
+  EXPECT_TRUE(near_rel(s.YA, w.YA, 1e-6));
+  EXPECT_TRUE(near_rel(s.YB1, w.YB1, 1e-6));
+  EXPECT_TRUE(near_rel(s.YC11, w.YC11, 1e-6));
+}
+
+TEST(SuspensionLubrication, SubtractedFormVanishesContinuouslyAtCutoffs)
+{
+  const auto p = authors_lubrication(LubForm::Subtracted);
+  auto at = [&](double h) { return lubrication_resistances(p, 1.0, 1.0, 1.2, h); };
+  EXPECT_EQ(at(0.67).XA, 0.0);
+  EXPECT_EQ(at(0.5).YA, 0.0);
+  EXPECT_EQ(at(0.43).YC11, 0.0);
+  EXPECT_GT(at(0.669).XA, 0.0);
+  EXPECT_LT(at(0.669).XA, 1e-2 * at(0.3).XA);
+  EXPECT_EQ(at(0.7).XA + at(0.7).YA + at(0.7).YC22, 0.0);
+  // saturated at delta in contact (authors): same value for every h <= delta
+  EXPECT_DOUBLE_EQ(at(-0.05).XA, at(1e-3).XA);
+  auto off = p;
+  off.in_contact = false;
+  EXPECT_EQ(lubrication_resistances(off, 1.0, 1.0, 1.2, -0.05).XA, 0.0);
+}
+
+TEST(SuspensionLubrication, FullFormHardCutoffAndShift)
+{
+  auto p = authors_lubrication(LubForm::Full);
+  p.cut_n = p.cut_t = p.cut_r = 0.5;
+  p.reg = LubRegularisation::Shift;
+  const auto r = lubrication_resistances(p, 1.0, 1.0, 1.0, 0.01);
+  EXPECT_TRUE(near_rel(r.XA, 1.5 * kPiL / 0.011, 1e-12));    // xi -> xi + delta
+  EXPECT_EQ(lubrication_resistances(p, 1.0, 1.0, 1.0, 0.5).XA, 0.0);
+  EXPECT_GT(lubrication_resistances(p, 1.0, 1.0, 1.0, 0.499).XA, 1.5 * kPiL / 0.6);
+}
+
+TEST(SuspensionLubrication, PrefactorScalesEverything)
+{
+  auto p = authors_lubrication(LubForm::Subtracted);
+  const auto a = lubrication_resistances(p, 1.0, 1.0, 1.2, 0.05);
+  p.prefactor = 1e-3;
+  const auto b = lubrication_resistances(p, 2.0, 1.0, 1.2, 0.05);    // and linear in mu_f
+  EXPECT_TRUE(near_rel(b.XA, 2e-3 * a.XA, 1e-12));
+  EXPECT_TRUE(near_rel(b.YB2, 2e-3 * a.YB2, 1e-12));
+  EXPECT_TRUE(near_rel(b.YC22, 2e-3 * a.YC22, 1e-12));
+}
+
+// ---------------------------------------------------------------- lubrication vectors
+
+namespace {
+PairOutput vector_case(double a2)
+{
+  PairModel m;
+  m.lubrication = authors_lubrication(LubForm::Subtracted);
+  PairInput in;
+  in.a1 = 1.0;
+  in.a2 = a2;
+  in.d = {1.0 + a2 + 0.01, 0.0, 0.0};    // sphere 2 at (-(a1 + a2 + 0.01), 0, 0)
+  in.v1 = {1.0, 1.0, 0.0};
+  in.w1 = {0.0, 0.0, -1.0};
+  in.meff = 1.0;
+  double hist[PairModel::kHistory] = {};
+  return evaluate_pair(m, in, 1.0, hist, 1e-3, true);
+}
+}    // namespace
+
+TEST(SuspensionLubrication, VectorCaseEqualSpheres)
+{
+  const PairOutput o = vector_case(1.0);
+  EXPECT_NEAR(o.f1.x, -464.2055, 0.5e-4);
+  EXPECT_NEAR(o.f1.y, -24.5800, 0.5e-4);
+  EXPECT_EQ(o.f1.z, 0.0);
+  EXPECT_NEAR(o.t1.z, 31.1958, 0.5e-4);
+  EXPECT_NEAR(o.t2.z, 17.0164, 0.5e-4);
+  EXPECT_EQ(o.t1.x, 0.0);
+  EXPECT_EQ(o.t1.y, 0.0);
+  // closed forms: F1y = -2 pi ln 50; T1z = pi ln 50 + (8 pi/5) ln 43; T2z = pi ln 50 + (2pi/5) ln 43
+  EXPECT_TRUE(near_rel(o.f1.y, -2.0 * kPiL * std::log(50.0), 1e-12));
+  EXPECT_TRUE(near_rel(o.t1.z, kPiL * std::log(50.0) + 1.6 * kPiL * std::log(43.0), 1e-12));
+  EXPECT_TRUE(near_rel(o.t2.z, kPiL * std::log(50.0) + 0.4 * kPiL * std::log(43.0), 1e-12));
+}
+
+TEST(SuspensionLubrication, VectorCaseUnequalSpheres)
+{
+  const PairOutput o = vector_case(1.2);
+  EXPECT_NEAR(o.f1.x, -552.4429, 0.5e-4);
+  EXPECT_NEAR(o.f1.y, -26.1497, 0.5e-4);
+  EXPECT_NEAR(o.t1.z, 33.3005, 0.5e-4);
+  EXPECT_NEAR(o.t2.z, 23.1536, 0.5e-4);
+}
+
+TEST(SuspensionLubrication, SeparatingPairIsAttracted)
+{
+  PairModel m;
+  m.lubrication = authors_lubrication(LubForm::Subtracted);
+  PairInput in;
+  in.a1 = 1.0;
+  in.a2 = 1.2;
+  in.d = {0.0, 0.0, 2.25};
+  in.v1 = {0.0, 0.0, 0.3};    // moving away from sphere 2
+  const PairOutput o = evaluate_pair(m, in, 1.0, nullptr, 1e-3, false);
+  EXPECT_LT(o.f1.z, 0.0);
+  in.v1 = {0.0, 0.0, -0.3};
+  EXPECT_GT(evaluate_pair(m, in, 1.0, nullptr, 1e-3, false).f1.z, 0.0);
+}
+
+// ---------------------------------------------------------------- contact
+
+TEST(SuspensionContact, AuthorsNormalForce)
+{
+  const PairModel m = authors_contact();
+  const double mbar = 4.0 / 3.0 * kPiL * std::pow(1.1, 3);
+  const NormalResult r = normal_force(m.normal, 0.01, -0.1, 0.5, 1.0);
+  EXPECT_TRUE(near_rel(r.fn, 40.0 + 0.1 * std::sqrt(mbar * 4000.0), 1e-12));
+  EXPECT_NEAR(r.fn, 54.934, 0.5e-3);
+}
+
+TEST(SuspensionContact, TangentialSticksBelowCap)
+{
+  const PairModel m = authors_contact();
+  double xi[3] = {0.0, 0.02, 0.0};
+  const Vec3 n{1.0, 0.0, 0.0};
+  const TangentialResult t = tangential_force(m.tangential, xi, n, {}, 54.934, 1e-3, true);
+  EXPECT_FALSE(t.sliding);
+  EXPECT_NEAR(t.force.y, -16.0, 1e-12);
+  EXPECT_NEAR(xi[1], 0.02, 1e-15);
+}
+
+TEST(SuspensionContact, TangentialCappedAndSpringRescaled)
+{
+  const PairModel m = authors_contact();
+  const double fn = normal_force(m.normal, 0.01, -0.1, 0.5, 1.0).fn;
+  double xi[3] = {0.0, 0.1, 0.0};
+  const Vec3 n{1.0, 0.0, 0.0};
+  const TangentialResult t = tangential_force(m.tangential, xi, n, {}, fn, 1e-3, true);
+  EXPECT_TRUE(t.sliding);
+  EXPECT_TRUE(near_rel(-t.force.y, fn, 1e-12));
+  EXPECT_NEAR(-t.force.y, 54.934, 0.5e-3);
+  EXPECT_TRUE(near_rel(xi[1], fn / 800.0, 1e-12));
+  EXPECT_NEAR(xi[1], 0.06867, 0.5e-5);
+}
+
+TEST(SuspensionContact, CoulombSlidingThreshold)
+{
+  // spring loaded by steady sliding: |F_t| = k_t s until s = mu F_n / k_t, then constant
+  TangentialParams p;
+  p.enabled = true;
+  p.kt = 800.0;
+  p.mu = 0.5;
+  const double fn = 100.0, dt = 1e-4, vt = 0.21;
+  const double s_star = p.mu * fn / p.kt;    // 0.0625
+  double xi[3] = {};
+  const Vec3 n{0.0, 0.0, 1.0};
+  int first_slide = -1;
+  for (int step = 1; step <= 6000; ++step) {
+    const TangentialResult t = tangential_force(p, xi, n, {vt, 0.0, 0.0}, fn, dt, true);
+    const double s = step * vt * dt;
+    if (s <= s_star * (1 - 1e-9)) {
+      ASSERT_FALSE(t.sliding) << "step " << step;
+      ASSERT_NEAR(t.force.x, -p.kt * s, 1e-9);
+    } else if (s > s_star * (1 + 1e-9)) {
+      if (first_slide < 0) first_slide = step;
+      ASSERT_TRUE(t.sliding) << "step " << step;
+      ASSERT_NEAR(t.force.x, -p.mu * fn, 1e-9);
+      ASSERT_NEAR(xi[0], s_star, 1e-12);
+    }
+  }
+  EXPECT_EQ(first_slide, static_cast<int>(std::floor(s_star / (vt * dt))) + 1);
+}
+
+TEST(SuspensionContact, SpringProjectedOntoNewTangentPlane)
+{
+  TangentialParams p;
+  p.enabled = true;
+  p.kt = 1.0;
+  p.mu = 1e9;
+  double xi[3] = {0.3, 0.4, 0.0};
+  const Vec3 n{1.0, 0.0, 0.0};    // the contact normal turned onto x
+  tangential_force(p, xi, n, {}, 1.0, 1e-3, true);
+  EXPECT_EQ(xi[0], 0.0);
+  EXPECT_DOUBLE_EQ(xi[1], 0.4);
+}
+
+TEST(SuspensionContact, HistoryResetWhenContactOpens)
+{
+  PairModel m = authors_contact();
+  PairInput in;
+  in.a1 = in.a2 = 1.0;
+  in.d = {2.001, 0.0, 0.0};
+  double hist[PairModel::kHistory] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const PairOutput o = evaluate_pair(m, in, 1.0, hist, 1e-3, true);
+  EXPECT_FALSE(o.touching);
+  for (double v : hist) EXPECT_EQ(v, 0.0);
+}
+
+TEST(SuspensionContact, HertzScalesWithSqrtOverlap)
+{
+  NormalParams p;
+  p.model = NormalModel::Hertz;
+  p.kn = 1000.0;
+  const double f1 = normal_force(p, 0.01, 0.0, 0.5, 1.0).fn;
+  const double f2 = normal_force(p, 0.04, 0.0, 0.5, 1.0).fn;
+  EXPECT_TRUE(near_rel(f1, 1000.0 * std::sqrt(0.5 * 0.01) * 0.01, 1e-12));
+  EXPECT_TRUE(near_rel(f2 / f1, 8.0, 1e-12));
+}
+
+TEST(SuspensionContact, RollingResistsRelativeRotation)
+{
+  PairModel m;
+  m.normal.kn = 1000.0;
+  m.rolling.enabled = true;
+  m.rolling.kr = 100.0;
+  m.rolling.mur = 0.1;
+  PairInput in;
+  in.a1 = in.a2 = 1.0;
+  in.d = {1.99, 0.0, 0.0};
+  in.w1 = {0.0, 0.0, 1.0};
+  double hist[PairModel::kHistory] = {};
+  PairOutput o;
+  for (int s = 0; s < 10; ++s) o = evaluate_pair(m, in, 1.0, hist, 1e-3, true);
+  EXPECT_LT(o.t1.z, 0.0);                      // opposes w1
+  EXPECT_DOUBLE_EQ(o.t2.z, -o.t1.z);           // pure couple
+  EXPECT_NEAR(o.t1.z, -0.5 * 100.0 * 0.5 * 10 * 1e-3, 1e-12);    // a_eff n x (-k_r a_eff w dt N)
+  // capped at mu_r F_n a_eff
+  for (int s = 0; s < 100000; ++s) o = evaluate_pair(m, in, 1.0, hist, 1e-3, true);
+  EXPECT_NEAR(o.t1.z, -0.5 * 0.1 * 1000.0 * 0.01, 1e-9);
+}
+
+// ---------------------------------------------------------------- Newton's third law
+
+TEST(SuspensionPair, NewtonThirdLawAllSubModels)
+{
+  PairModel m = authors_contact();
+  m.tangential.gammat = 3.0;
+  m.rolling.enabled = true;
+  m.rolling.kr = 50.0;
+  m.rolling.gammar = 1.0;
+  m.rolling.mur = 0.2;
+  m.lubrication = authors_lubrication(LubForm::Subtracted);
+  m.repulsion.enabled = true;
+  m.repulsion.fr = 1.0;
+  m.repulsion.lambda = 1e-3;
+  m.repulsion.cut = 0.02;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    PairInput a;
+    a.a1 = 1.0;
+    a.a2 = 1.2;
+    Vec3 dir{U(gen), U(gen), U(gen)};
+    dir = (1.0 / norm(dir)) * dir;
+    const double h = 0.05 * U(gen) + 0.02;    // both in contact and at positive gaps
+    a.d = (a.a1 + a.a2 + h) * dir;
+    a.v1 = {U(gen), U(gen), U(gen)};
+    a.v2 = {U(gen), U(gen), U(gen)};
+    a.w1 = {U(gen), U(gen), U(gen)};
+    a.w2 = {U(gen), U(gen), U(gen)};
+    a.meff = 2.0;
+    PairInput b = a;    // the same pair seen from the other sphere
+    std::swap(b.a1, b.a2);
+    std::swap(b.v1, b.v2);
+    std::swap(b.w1, b.w2);
+    b.d = -a.d;
+    double ha[PairModel::kHistory] = {}, hb[PairModel::kHistory] = {};
+    for (int k = 0; k < 3; ++k) {
+      ha[k] = 1e-3 * U(gen);
+      hb[k] = -ha[k];    // LAMMPS stores the j-i history as minus the i-j one
+    }
+    const PairOutput oa = evaluate_pair(m, a, 1.0, ha, 1e-3, true);
+    const PairOutput ob = evaluate_pair(m, b, 1.0, hb, 1e-3, true);
+    const double scale = 1.0 + norm(oa.f1);
+    ASSERT_NEAR(oa.f1.x, -ob.f1.x, 1e-12 * scale);
+    ASSERT_NEAR(oa.f1.y, -ob.f1.y, 1e-12 * scale);
+    ASSERT_NEAR(oa.f1.z, -ob.f1.z, 1e-12 * scale);
+    ASSERT_NEAR(oa.t1.z, ob.t2.z, 1e-11 * scale);
+    ASSERT_NEAR(oa.t2.x, ob.t1.x, 1e-11 * scale);
+  }
+}
+
+// ---------------------------------------------------------------- collisions (1D, integrated)
+
+namespace {
+// head-on collision of two spheres along x, velocity Verlet; returns v_rel_out / v_rel_in and
+// the largest relative excursion of (kinetic + potential) energy
+struct Collision {
+  double e = 0.0, energy_error = 0.0;
+};
+
+Collision collide(const PairModel &m, double a1, double a2, double m1, double m2, double v_in,
+                  double dt)
+{
+  double x1 = 0.0, x2 = -(a1 + a2) - 0.05, v1 = 0.0, v2 = v_in;
+  const double meff = m1 * m2 / (m1 + m2);
+  auto force = [&](double &energy) {
+    PairInput in;
+    in.a1 = a1;
+    in.a2 = a2;
+    in.d = {x1 - x2, 0.0, 0.0};
+    in.v1 = {v1, 0.0, 0.0};
+    in.v2 = {v2, 0.0, 0.0};
+    in.meff = meff;
+    const PairOutput o = evaluate_pair(m, in, 0.0, nullptr, dt, false);
+    energy = o.energy;
+    return o.f1.x;
+  };
+  double u = 0.0;
+  double f = force(u);
+  const double e0 = 0.5 * m1 * v1 * v1 + 0.5 * m2 * v2 * v2 + u;
+  double maxerr = 0.0;
+  bool touched = false;
+  for (int step = 0; step < 10000000; ++step) {
+    v1 += 0.5 * dt * f / m1;
+    v2 -= 0.5 * dt * f / m2;
+    x1 += dt * v1;
+    x2 += dt * v2;
+    f = force(u);    // velocity-dependent dashpot uses the half-step velocity
+    v1 += 0.5 * dt * f / m1;
+    v2 -= 0.5 * dt * f / m2;
+    const double e = 0.5 * m1 * v1 * v1 + 0.5 * m2 * v2 * v2 + u;
+    maxerr = std::max(maxerr, std::fabs(e - e0) / e0);
+    const double gap = x1 - x2 - a1 - a2;
+    if (gap < 0.0) touched = true;
+    if (touched && gap > 0.05) break;
+  }
+  return {(v1 - v2) / v_in, maxerr};
+}
+}    // namespace
+
+TEST(SuspensionCollision, EnergyConservedWithoutDamping)
+{
+  PairModel m;
+  m.normal.kn = 4000.0;
+  m.repulsion.enabled = true;
+  m.repulsion.fr = 1.0;
+  m.repulsion.lambda = 1e-2;
+  m.repulsion.cut = 0.3;
+  const Collision c = collide(m, 1.0, 1.2, 4.19, 7.24, 0.5, 2e-5);
+  EXPECT_LT(c.energy_error, 1e-6);
+  EXPECT_NEAR(c.e, 1.0, 1e-5);    // elastic: the relative velocity is reversed
+  m.normal.model = NormalModel::Hertz;
+  m.normal.kn = 1e5;
+  const Collision h = collide(m, 1.0, 1.2, 4.19, 7.24, 0.5, 2e-5);
+  EXPECT_LT(h.energy_error, 1e-6);
+  EXPECT_NEAR(h.e, 1.0, 1e-5);
+}
+
+TEST(SuspensionCollision, RestitutionOfDryLinearSpringDashpot)
+{
+  // analytic: e = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = gamma / (2 sqrt(k m_eff)),
+  // independent of the impact speed
+  PairModel m;
+  m.normal.kn = 4000.0;
+  m.normal.damping = DampingModel::Gamma;
+  m.normal.damp = 30.0;
+  const double m1 = 4.19, m2 = 7.24, meff = m1 * m2 / (m1 + m2);
+  const double zeta = 30.0 / (2.0 * std::sqrt(4000.0 * meff));
+  const double e_analytic = std::exp(-kPiL * zeta / std::sqrt(1.0 - zeta * zeta));
+  for (double v : {0.05, 0.5}) {
+    const Collision c = collide(m, 1.0, 1.2, m1, m2, v, 2e-6);
+    EXPECT_NEAR(c.e, e_analytic, 1e-4) << "v_in " << v;
+  }
+  // the restitution form gives back the requested e for any pair mass
+  m.normal.damping = DampingModel::Restitution;
+  m.normal.damp = 0.3;
+  EXPECT_NEAR(collide(m, 1.0, 1.2, m1, m2, 0.5, 2e-6).e, 0.3, 1e-4);
+  EXPECT_NEAR(collide(m, 1.0, 1.0, m1, m1, 0.5, 2e-6).e, 0.3, 1e-4);
+}
+
+TEST(SuspensionRegistry, TableIsConsistent)
+{
+  EXPECT_GE(find_submodel("normal", "hooke"), 0);
+  EXPECT_GE(find_submodel("lubrication", "jeffrey_onishi"), 0);
+  EXPECT_EQ(find_submodel("normal", "jkr"), -1);
+  for (const auto &s : kSubModels) {
+    EXPECT_LE(s.history, PairModel::kHistory - 3);
+    EXPECT_EQ(s.beyond_contact,
+              s.slot == Slot::Lubrication || s.slot == Slot::Repulsion ? std::strcmp(s.name, "none") != 0
+                                                                      : false);
+  }
+  PairModel m;
+  EXPECT_FALSE(m.beyond_contact());
+  m.lubrication.enabled = true;
+  EXPECT_DOUBLE_EQ(m.reach(), 0.67);
+}
