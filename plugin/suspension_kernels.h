@@ -362,8 +362,9 @@ struct PairModel {
   // how far beyond contact (gap) any sub-model acts
   double reach() const { return std::max(lubrication.reach(), repulsion.reach()); }
   bool beyond_contact() const { return reach() > 0.0; }
-  // history layout: [0..2] tangential spring, [3..5] rolling spring
+  // history layout: [0..2] tangential spring, [3..5] rolling spring (only with rolling)
   static constexpr int kHistory = 6;
+  int history_size() const { return rolling.enabled ? 6 : 3; }
 };
 
 struct PairInput {
@@ -384,8 +385,16 @@ struct PairOutput {
   double energy = 0.0;        // elastic normal + repulsion (conservative parts)
 };
 
-// history: PairModel::kHistory doubles, zeroed by the caller when the contact opens
-// (evaluate_pair itself zeroes it when it finds no contact)
+// zero the history of an open contact: 3 doubles (tangential), 3 more when rolling is on
+inline void reset_history(const PairModel &m, double *history)
+{
+  if (!history) return;
+  const int nh = m.rolling.enabled ? 6 : 3;
+  for (int k = 0; k < nh; ++k) history[k] = 0.0;
+}
+
+// history: 3 doubles, or PairModel::kHistory = 6 when rolling is on; evaluate_pair zeroes it
+// when it finds no contact. history may be null when tangential and rolling are off.
 inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double mu_f,
                                 double *history, double dt, bool update)
 {
@@ -410,8 +419,7 @@ inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double 
     out.t2 = lf.t2;
   }
   if (h >= 0.0) {
-    if (history)
-      for (int k = 0; k < PairModel::kHistory; ++k) history[k] = 0.0;
+    reset_history(m, history);
     return out;
   }
   out.touching = true;
@@ -463,8 +471,7 @@ inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const V
     out.t1 = lf.t1;
   }
   if (h >= 0.0) {
-    if (history)
-      for (int k = 0; k < PairModel::kHistory; ++k) history[k] = 0.0;
+    reset_history(m, history);
     return out;
   }
   out.touching = true;

@@ -1,0 +1,86 @@
+/* LBFS pair style granular/suspension: contact, friction, rolling, lubrication and screened
+   repulsion between the spheres of a dense suspension. The physics lives in
+   suspension_kernels.h; this class does LAMMPS plumbing only. See
+   docs/pair_granular_suspension.md. */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(granular/suspension,PairLBFSGranularSuspension);
+// clang-format on
+#else
+
+#ifndef LBFS_PAIR_GRANULAR_SUSPENSION_H
+#define LBFS_PAIR_GRANULAR_SUSPENSION_H
+
+#include "pair.h"
+#include "suspension_kernels.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairLBFSGranularSuspension : public Pair {
+ public:
+  PairLBFSGranularSuspension(class LAMMPS *);
+  ~PairLBFSGranularSuspension() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void reset_dt() override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void transfer_history(double *, double *) override;
+  double memory_usage() override;
+  double atom2cut(int) override;
+  double radii2cut(double, double) override;
+  void *extract(const char *, int &) override;
+
+  // fluid dynamic viscosity in use (after init), for the wall fix and diagnostics
+  double viscosity() const { return mu_f; }
+
+  // Parse model keywords arg[iarg..narg) into m (shared with fix wall/suspension).
+  // `command` names the command in error messages ("pair_coeff", "fix wall/suspension").
+  // Stops at the first word that is no model keyword and returns its index.
+  static int parse_model(class LAMMPS *lmp, const std::string &command, int narg, char **arg,
+                         int iarg, lbfs::suspension::PairModel &m);
+  // Read entry `name` of a potentials file (LAMMPS conventions, UNITS checked) into m.
+  static void read_model_file(class LAMMPS *lmp, const std::string &command,
+                              const std::string &file, const std::string &name,
+                              lbfs::suspension::PairModel &m);
+  // Check a complete model; error naming the keyword otherwise.
+  static void validate_model(class LAMMPS *lmp, const std::string &command,
+                             const lbfs::suspension::PairModel &m);
+  // Dynamic viscosity of a fix lb/freesurface, if one exists (returns false otherwise).
+  static bool viscosity_from_fluid_fix(class LAMMPS *lmp, double &value);
+
+ protected:
+  double dt;
+  double mu_f;               // dynamic viscosity in use
+  int viscosity_set;         // 1 if given on the pair_style line
+  double viscosity_keyword;  // that value
+  int size_history;
+  int history_fix_size;    // doubles per pair in the history fix, fixed at its creation
+  int any_rolling;
+  int neighprev;
+
+  std::vector<lbfs::suspension::PairModel> models;    // (ntypes+1)^2, [i*(ntypes+1)+j]
+  int ntp1;                                           // ntypes + 1
+  std::vector<double> maxrad;                         // largest radius per type
+  class FixDummy *fix_dummy;
+  class FixNeighHistory *fix_history;
+  std::string history_id;
+
+  lbfs::suspension::PairModel &model(int i, int j) { return models[i * ntp1 + j]; }
+  void allocate();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
