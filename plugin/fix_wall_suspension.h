@@ -1,0 +1,57 @@
+/* LBFS fix wall/suspension: planar walls at box faces with the contact, friction, lubrication
+   and repulsion model of pair granular/suspension (sphere-plane forms). See
+   docs/fix_wall_suspension.md. */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(wall/suspension,FixLBFSWallSuspension);
+// clang-format on
+#else
+
+#ifndef LBFS_FIX_WALL_SUSPENSION_H
+#define LBFS_FIX_WALL_SUSPENSION_H
+
+#include "fix.h"
+#include "suspension_kernels.h"
+
+namespace LAMMPS_NS {
+
+class FixLBFSWallSuspension : public Fix {
+ public:
+  FixLBFSWallSuspension(class LAMMPS *, int, char **);
+  ~FixLBFSWallSuspension() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void min_post_force(int) override;
+  void reset_dt() override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+
+ protected:
+  static constexpr int MAXWALL = 6;
+  int nwall;
+  int wdim[MAXWALL], wside[MAXWALL];    // dimension 0..2, side -1 (lo) / +1 (hi)
+  int wedge[MAXWALL];                   // 1: at the box face (EDGE), 0: at wcoord
+  double wcoord[MAXWALL];
+  lbfs::suspension::PairModel model;
+  double mu_f;
+  int viscosity_set;
+  double viscosity_keyword;
+  double dt;
+  int use_history, nhist;    // per-atom doubles per wall (0 when frictionless)
+  double **history;          // [atom][wall * nhist + k]
+  double fwall[3 * MAXWALL], fwall_all[3 * MAXWALL];
+  int force_flag;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
