@@ -1,0 +1,19 @@
+# lbm_core: the free-surface lattice Boltzmann library (no LAMMPS dependency).
+add_library(lbm_core STATIC
+  block.cpp
+  halo_exchange.cpp
+  kernels.cpp
+  fluid.cpp
+  stepper_common.cpp
+  liquid_stepper.cpp
+  free_surface_stepper.cpp
+)
+set_target_properties(lbm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(lbm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_features(lbm_core PUBLIC cxx_std_17)
+target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE lbfs_warnings)
+# The stream-collide kernel is memory bound; -O3 lets GCC vectorise the fused row loop.
+target_compile_options(lbm_core PRIVATE $<$<CONFIG:Release>:-O3>)
+if(LBFS_NATIVE)
+  target_compile_options(lbm_core PRIVATE -march=native)
+endif()

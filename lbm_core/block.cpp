@@ -1,0 +1,74 @@
+#include "block.h"
+
+namespace lbfs {
+
+Block::Block(const DomainSpec &domain, Int3 offset, Int3 extent)
+    : domain_(domain), offset_(offset), extent_(extent)
+{
+  for (int d = 0; d < 3; ++d) {
+    if (extent[d] < 1) throw Error("lbfs::Block: extent must be >= 1 cell on every axis");
+    if (offset[d] < 0 || offset[d] + extent[d] > domain.size[d])
+      throw Error("lbfs::Block: sub-box lies outside the global box");
+  }
+  sx_ = extent.x + 2;
+  sy_ = extent.y + 2;
+  sz_ = extent.z + 2;
+  n_ = static_cast<std::size_t>(sx_) * sy_ * sz_;
+  for (int i = 0; i < d3q19::kQ; ++i)
+    nb_[i] = d3q19::kCx[i] + static_cast<std::ptrdiff_t>(sx_) *
+                                 (d3q19::kCy[i] + static_cast<std::ptrdiff_t>(sy_) * d3q19::kCz[i]);
+  f_[0].assign(d3q19::kQ * n_, 0.0);
+  f_[1].assign(d3q19::kQ * n_, 0.0);
+  flags.assign(n_, kGas);
+  fill.assign(n_, 0.0);
+  mass.assign(n_, 0.0);
+  macro.assign(4 * n_, 0.0);
+  excess.assign(4 * n_, 0.0);
+}
+
+Int3 Block::coords(std::size_t n) const
+{
+  const int x = static_cast<int>(n % sx_);
+  const int y = static_cast<int>((n / sx_) % sy_);
+  const int z = static_cast<int>(n / (static_cast<std::size_t>(sx_) * sy_));
+  return {x - 1, y - 1, z - 1};
+}
+
+bool Block::contains_global(Int3 g) const
+{
+  for (int d = 0; d < 3; ++d)
+    if (g[d] < offset_[d] || g[d] >= offset_[d] + extent_[d]) return false;
+  return true;
+}
+
+void Block::enable_node_force()
+{
+  if (node_force.empty()) node_force.assign(3 * n_, 0.0);
+}
+
+void Block::enable_moving_solids()
+{
+  if (solid_velocity.empty()) solid_velocity.assign(3 * n_, 0.0);
+  if (solid_force.empty()) solid_force.assign(3 * n_, 0.0);
+}
+
+Block::FieldView Block::view(Field f)
+{
+  switch (f) {
+    case Field::kPdf: return {pdf(), d3q19::kQ, sizeof(double)};
+    case Field::kFlags: return {flags.data(), 1, sizeof(std::uint16_t)};
+    case Field::kFill: return {fill.data(), 1, sizeof(double)};
+    case Field::kMass: return {mass.data(), 1, sizeof(double)};
+    case Field::kMacro: return {macro.data(), 4, sizeof(double)};
+    case Field::kExcess: return {excess.data(), 4, sizeof(double)};
+    case Field::kNodeForce:
+      return {node_force.empty() ? nullptr : node_force.data(), 3, sizeof(double)};
+    case Field::kSolidVelocity:
+      return {solid_velocity.empty() ? nullptr : solid_velocity.data(), 3, sizeof(double)};
+    case Field::kSolidForce:
+      return {solid_force.empty() ? nullptr : solid_force.data(), 3, sizeof(double)};
+  }
+  return {};
+}
+
+}    // namespace lbfs

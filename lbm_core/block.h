@@ -1,0 +1,83 @@
+#pragma once
+// One sub-box of the global lattice with a ghost layer of one cell on every side.
+// Fields are structure-of-arrays: component c of cell n lives at data[c * ncells() + n], so the
+// fused stream-collide kernel reads and writes 19 unit-stride streams (see docs/lbm_core.md).
+
+#include "d3q19.h"
+#include "types.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lbfs {
+
+class Block {
+ public:
+  // offset: global index of the first interior cell; extent: interior cells per axis.
+  Block(const DomainSpec &domain, Int3 offset, Int3 extent);
+
+  const DomainSpec &domain() const { return domain_; }
+  Int3 offset() const { return offset_; }
+  Int3 extent() const { return extent_; }
+  Int3 stride_extent() const { return {sx_, sy_, sz_}; }
+  std::size_t ncells() const { return n_; }    // including ghosts
+
+  // Local coordinates run from -1 to extent (ghosts included).
+  std::size_t index(int x, int y, int z) const
+  {
+    return static_cast<std::size_t>(x + 1) +
+           static_cast<std::size_t>(sx_) *
+               (static_cast<std::size_t>(y + 1) + static_cast<std::size_t>(sy_) * (z + 1));
+  }
+  Int3 coords(std::size_t n) const;    // local coordinates of an index
+  // Offset of the neighbour in direction i (index + neighbour_offset(i) = neighbour).
+  std::ptrdiff_t neighbour_offset(int i) const { return nb_[i]; }
+  bool contains_global(Int3 g) const;
+  bool is_interior(int x, int y, int z) const
+  {
+    return x >= 0 && y >= 0 && z >= 0 && x < extent_.x && y < extent_.y && z < extent_.z;
+  }
+
+  // PDFs: two grids; cur() holds the post-collision state of the last step.
+  double *pdf() { return f_[cur_].data(); }
+  const double *pdf() const { return f_[cur_].data(); }
+  double *pdf_next() { return f_[1 - cur_].data(); }
+  void swap_pdf() { cur_ = 1 - cur_; }
+  double &f(int i, std::size_t n) { return f_[cur_][i * n_ + n]; }
+  double f(int i, std::size_t n) const { return f_[cur_][i * n_ + n]; }
+
+  std::vector<std::uint16_t> flags;    // low byte CellType, high byte state bits
+  std::vector<double> fill;            // phi (1 in liquid, 0 in gas)
+  std::vector<double> mass;            // m = phi rho in interface cells, rho in liquid
+  std::vector<double> macro;           // 4 x ncells: rho, ux, uy, uz (interface cells)
+  std::vector<double> excess;          // 4 x ncells: excess per unit weight, normal
+  std::vector<double> node_force;      // 3 x ncells, empty until enabled
+  std::vector<double> solid_velocity;  // 3 x ncells, empty until enabled
+  std::vector<double> solid_force;     // 3 x ncells, empty until enabled
+
+  std::uint8_t type(std::size_t n) const { return static_cast<std::uint8_t>(flags[n] & 0xFF); }
+  void set_type(std::size_t n, std::uint8_t t) { flags[n] = t; }
+
+  void enable_node_force();
+  void enable_moving_solids();
+
+  // Raw description of a field for the halo exchange.
+  struct FieldView {
+    void *data = nullptr;
+    int ncomp = 0;
+    std::size_t elem_size = 0;
+  };
+  FieldView view(Field f);
+
+ private:
+  DomainSpec domain_;
+  Int3 offset_, extent_;
+  int sx_, sy_, sz_;
+  std::size_t n_;
+  std::ptrdiff_t nb_[d3q19::kQ];
+  std::vector<double> f_[2];
+  int cur_ = 0;
+};
+
+}    // namespace lbfs

@@ -1,0 +1,103 @@
+#pragma once
+// The fluid: parameters, the blocks of this process and their halo exchange, initialisation,
+// per-cell read access and diagnostics. Time stepping lives in the steppers
+// (liquid_stepper.h, free_surface_stepper.h).
+
+#include "block.h"
+#include "halo_exchange.h"
+#include "types.h"
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace lbfs {
+
+using Vec3 = std::array<double, 3>;
+
+enum class Collision { kBgk, kTrt };
+
+struct FluidParams {
+  double tau = 0.6;                    // BGK / TRT symmetric relaxation time, nu = (tau - 1/2)/3
+  Collision collision = Collision::kTrt;
+  double trt_magic = 0.25;             // Lambda of TRT; 1/4 puts bounce-back walls half-way
+  Vec3 gravity{0.0, 0.0, 0.0};         // body force density rho0*g (times phi in interface cells)
+  double rho0 = 1.0;                   // reference liquid density
+  double rho_gas = 1.0;                // atmosphere density for gas-side reconstruction
+  double max_velocity = 0.25;          // |u| above this stops the run (Mach ~ 0.43)
+  void validate() const;               // throws lbfs::Error naming the bad parameter
+  double viscosity() const { return (tau - 0.5) / 3.0; }
+};
+
+// What a cell starts as. fill is used for interface cells only (mass = fill * rho).
+struct CellInit {
+  std::uint8_t type = kLiquid;
+  double rho = 1.0;
+  Vec3 u{0.0, 0.0, 0.0};
+  double fill = 1.0;
+};
+
+// Macroscopic state of one cell (u is the physical, force-corrected velocity).
+struct CellSample {
+  std::uint8_t type = kGas;
+  double rho = 0.0, fill = 0.0, mass = 0.0;
+  Vec3 u{0.0, 0.0, 0.0};
+};
+
+class Fluid {
+ public:
+  Fluid(const DomainSpec &domain, const FluidParams &params, std::unique_ptr<HaloExchange> halo);
+  // All blocks in this process: parts.x * parts.y * parts.z sub-domains (LocalHaloExchange).
+  static std::unique_ptr<Fluid> make_local(const DomainSpec &domain, const FluidParams &params,
+                                           Int3 parts = {1, 1, 1});
+
+  const DomainSpec &domain() const { return domain_; }
+  const FluidParams &params() const { return params_; }
+  void set_gravity(const Vec3 &g) { params_.gravity = g; }
+  HaloExchange &halo() { return *halo_; }
+  std::vector<Block> &blocks() { return halo_->blocks(); }
+  const std::vector<Block> &blocks() const { return halo_->blocks(); }
+
+  // Sets every interior cell from init(global cell), initialises PDFs to equilibrium, closes
+  // the interface layer (gas cells touching liquid become empty interface cells) and fills
+  // all ghost layers. Wall ghosts get the face types of the DomainSpec.
+  void initialize(const std::function<CellInit(Int3)> &init);
+
+  // Per-node external force (lattice units, force per cell); the coupling writes it between
+  // steps through Block::node_force and it is applied unweighted through the Guo term.
+  void enable_node_force();
+  bool has_node_force() const { return has_node_force_; }
+  void clear_node_force();
+  // Moving bounce-back solids: allocates Block::solid_velocity / solid_force.
+  void enable_moving_solids();
+  bool has_moving_solids() const { return has_moving_solids_; }
+
+  // Reads a cell of this process by global coordinates (throws if not owned here).
+  bool owns(Int3 g) const;
+  CellSample sample(Int3 g) const;
+  CellSample sample(const Block &b, std::size_t n) const;
+  // Calls fn(global cell, sample) for every interior cell of this process.
+  void for_each_cell(const std::function<void(Int3, const CellSample &)> &fn) const;
+
+  // Sum over liquid rho + interface mass + the excess pool, over all processes.
+  double total_mass();
+  double excess_pool() const { return pool_; }
+  void add_to_excess_pool(double m) { pool_ += m; }    // process-local part of the pool
+  double &pool_ref() { return pool_; }
+
+  // Scans interior fluid cells; throws UnstableError naming the first non-finite or too fast
+  // cell (global coordinates, type, rho, u).
+  void check_state() const;
+
+ private:
+  void set_wall_ghosts(Block &b);
+  DomainSpec domain_;
+  FluidParams params_;
+  std::unique_ptr<HaloExchange> halo_;
+  bool has_node_force_ = false;
+  bool has_moving_solids_ = false;
+  double pool_ = 0.0;
+};
+
+}    // namespace lbfs

@@ -1,0 +1,326 @@
+#include "free_surface_stepper.h"
+
+#include <cmath>
+
+namespace lbfs {
+
+using namespace d3q19;
+
+namespace {
+
+constexpr std::uint16_t kConvert = state::kToLiquid | state::kToGas;
+
+// Will the cell be an interface cell after this step's conversions?
+inline bool receives_excess(std::uint16_t fl)
+{
+  const std::uint8_t t = static_cast<std::uint8_t>(fl & 0xFF);
+  if (fl & (state::kNewFromGas | state::kNewFromLiquid)) return true;
+  return t == kInterface && !(fl & kConvert);
+}
+
+// Unit interface normal n = -grad(phi)/|grad(phi)| (points to the gas); zero if undefined.
+inline void normal_at(const Block &b, std::size_t c, double n[3])
+{
+  const double gx = b.fill[c + b.neighbour_offset(1)] - b.fill[c + b.neighbour_offset(2)];
+  const double gy = b.fill[c + b.neighbour_offset(3)] - b.fill[c + b.neighbour_offset(4)];
+  const double gz = b.fill[c + b.neighbour_offset(5)] - b.fill[c + b.neighbour_offset(6)];
+  const double len = std::sqrt(gx * gx + gy * gy + gz * gz);
+  const double s = len > 1e-12 ? -1.0 / len : 0.0;
+  n[0] = gx * s;
+  n[1] = gy * s;
+  n[2] = gz * s;
+}
+
+// Weight of the link from converted cell x (flags fx, normal n) to the neighbour in direction i.
+inline double excess_weight(std::uint16_t fx, const double n[3], int i)
+{
+  if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) return 1.0;    // even
+  const double nc = n[0] * kCx[i] + n[1] * kCy[i] + n[2] * kCz[i];
+  return std::max(0.0, (fx & state::kToLiquid) ? nc : -nc);
+}
+
+template <class Fn> void for_interior(Block &b, Fn fn)
+{
+  const Int3 e = b.extent();
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y) {
+      const std::size_t base = b.index(0, y, z);
+      for (int x = 0; x < e.x; ++x) fn(base + x);
+    }
+}
+
+}    // namespace
+
+void FreeSurfaceOptions::validate() const
+{
+  if (!(conversion_eps >= 0.0 && conversion_eps < 0.5))
+    throw Error("lbfs::FreeSurfaceOptions: conversion_eps must lie in [0, 0.5)");
+  if (excess_model != "even" && excess_model != "normal-weighted")
+    throw Error("lbfs::FreeSurfaceOptions: unknown excess_model '" + excess_model +
+                "' (known: even, normal-weighted)");
+}
+
+FreeSurfaceStepper::FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options, StepHooks hooks)
+    : fluid_(fluid), opt_(std::move(options)), hooks_(std::move(hooks))
+{
+  opt_.validate();
+  normal_weighted_ = opt_.excess_model == "normal-weighted";
+  mass0_ = fluid_.total_mass();
+}
+
+// Stage 2. Reads mass, macro rho (own cell) and the neighbourhood bits; writes kToLiquid/kToGas.
+void FreeSurfaceStepper::mark_conversions(Block &b)
+{
+  const double eps = opt_.conversion_eps;
+  const bool forced = opt_.forced_conversion;
+  for_interior(b, [&](std::size_t c) {
+    std::uint16_t fl = b.flags[c];
+    if ((fl & 0xFF) != kInterface) return;
+    const double rho = b.macro[c], m = b.mass[c];
+    const bool no_gas = fl & state::kNoGasNb, no_liq = fl & state::kNoLiquidNb;
+    if (m > (1.0 + eps) * rho || (forced && no_gas && !no_liq))
+      fl |= state::kToLiquid;
+    else if (m < -eps * rho || (forced && no_liq && !no_gas))
+      fl |= state::kToGas;
+    b.flags[c] = fl;
+  });
+}
+
+// Stage 3. Reads neighbour flags; a cell next to a filling cell does not empty (filling wins),
+// and gas cells next to a filling cell become new interface cells.
+void FreeSurfaceStepper::resolve_conflicts(Block &b)
+{
+  for_interior(b, [&](std::size_t c) {
+    std::uint16_t fl = b.flags[c];
+    const std::uint8_t t = fl & 0xFF;
+    if (!((t == kInterface && (fl & state::kToGas)) || t == kGas)) return;
+    bool filling_nb = false;
+    for (int i = 1; i < kQ; ++i) filling_nb = filling_nb || (b.flags[c + b.neighbour_offset(i)] & state::kToLiquid);
+    if (!filling_nb) return;
+    if (t == kGas)
+      fl |= state::kNewFromGas;
+    else
+      fl &= static_cast<std::uint16_t>(~state::kToGas);
+    b.flags[c] = fl;
+  });
+}
+
+// Stage 4. Reads neighbour flags and macro (rho, u of interface neighbours); liquid cells next
+// to an emptying cell become interface (keep PDFs), new cells from gas get f^eq(mean rho, u).
+// Writes flags (kNewFromLiquid) and the PDFs of kNewFromGas cells.
+void FreeSurfaceStepper::close_layer(Block &b)
+{
+  const std::size_t n = b.ncells();
+  double *f = b.pdf();
+  for_interior(b, [&](std::size_t c) {
+    const std::uint16_t fl = b.flags[c];
+    const std::uint8_t t = fl & 0xFF;
+    if (t == kLiquid) {
+      bool emptying_nb = false;
+      for (int i = 1; i < kQ; ++i) emptying_nb = emptying_nb || (b.flags[c + b.neighbour_offset(i)] & state::kToGas);
+      if (emptying_nb) b.flags[c] = fl | state::kNewFromLiquid;
+      return;
+    }
+    if (!(fl & state::kNewFromGas)) return;
+    double rho = 0.0, u[3] = {0, 0, 0};
+    int cnt = 0;
+    for (int i = 1; i < kQ; ++i) {
+      const std::size_t s = c + b.neighbour_offset(i);
+      const std::uint16_t fs = b.flags[s];
+      if ((fs & 0xFF) != kInterface || (fs & state::kNewFromGas)) continue;
+      rho += b.macro[s];
+      for (int d = 0; d < 3; ++d) u[d] += b.macro[(d + 1) * n + s];
+      ++cnt;
+    }
+    if (cnt == 0) {    // cannot happen (a filling neighbour exists); keep the run defined
+      rho = fluid_.params().rho_gas;
+      cnt = 1;
+    }
+    rho /= cnt;
+    for (double &v : u) v /= cnt;
+    for (int i = 0; i < kQ; ++i) f[i * n + c] = feq(i, rho, u[0], u[1], u[2]);
+    b.macro[c] = rho;
+    for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+  });
+}
+
+// Stage 5. Reads flags, mass, macro, fill (normals); writes excess = (excess/total weight, n)
+// of converting cells. Excess with no receiver goes to the process's pool. Returns that amount.
+double FreeSurfaceStepper::compute_excess(Block &b)
+{
+  const std::size_t n = b.ncells();
+  double pooled = 0.0;
+  const Int3 e = b.extent();
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : pooled)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const std::size_t c = b.index(x, y, z);
+        const std::uint16_t fl = b.flags[c];
+        for (int k = 0; k < 4; ++k) b.excess[k * n + c] = 0.0;
+        if ((fl & 0xFF) != kInterface || !(fl & kConvert)) continue;
+        const double ex = (fl & state::kToLiquid) ? b.mass[c] - b.macro[c] : b.mass[c];
+        double nrm[3] = {0, 0, 0};
+        if (normal_weighted_) normal_at(b, c, nrm);
+        double w = 0.0;
+        for (int i = 1; i < kQ; ++i)
+          if (receives_excess(b.flags[c + b.neighbour_offset(i)])) w += excess_weight(fl, nrm, i);
+        if (!(w > 0.0) && normal_weighted_) {    // no receiver along the normal: share evenly
+          nrm[0] = nrm[1] = nrm[2] = 0.0;
+          for (int i = 1; i < kQ; ++i) w += receives_excess(b.flags[c + b.neighbour_offset(i)]);
+        }
+        if (!(w > 0.0)) {
+          pooled += ex;
+          continue;
+        }
+        b.excess[c] = ex / w;
+        for (int d = 0; d < 3; ++d) b.excess[(d + 1) * n + c] = nrm[d];
+      }
+  return pooled;
+}
+
+// Stage 6a. Each future interface cell pulls its shares from converting neighbours (a gather,
+// so the sum order is fixed and does not depend on the decomposition). Reads excess, flags.
+void FreeSurfaceStepper::gather_excess(Block &b)
+{
+  const std::size_t n = b.ncells();
+  for_interior(b, [&](std::size_t c) {
+    if (!receives_excess(b.flags[c])) return;
+    double add = 0.0;
+    for (int i = 1; i < kQ; ++i) {
+      const std::size_t s = c + b.neighbour_offset(i);    // converting neighbour at c + c_i
+      const std::uint16_t fs = b.flags[s];
+      if ((fs & 0xFF) != kInterface || !(fs & kConvert)) continue;
+      const double per_w = b.excess[s];
+      if (per_w == 0.0) continue;
+      const double nrm[3] = {b.excess[n + s], b.excess[2 * n + s], b.excess[3 * n + s]};
+      add += per_w * excess_weight(fs, nrm, opposite(i));    // link s -> c is direction -c_i
+    }
+    b.excess[c] = add;    // own slot is free: receivers never convert
+  });
+}
+
+// Stage 6b. Applies the conversions. Reads flags, excess (gathered), macro; writes flags, mass.
+long long FreeSurfaceStepper::apply_conversions(Block &b)
+{
+  const std::size_t n = b.ncells();
+  long long conv = 0;
+  const double *f = b.pdf();
+  const Int3 e = b.extent();
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : conv)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const std::size_t c = b.index(x, y, z);
+        const std::uint16_t fl = b.flags[c];
+        const std::uint8_t t = fl & 0xFF;
+        const std::uint16_t keep = fl & (state::kNoGasNb | state::kNoLiquidNb);
+        if (t == kInterface && (fl & state::kToLiquid)) {
+          b.flags[c] = kLiquid;
+          b.mass[c] = b.macro[c];
+          ++conv;
+        } else if (t == kInterface && (fl & state::kToGas)) {
+          b.flags[c] = kGas;
+          b.mass[c] = 0.0;
+          ++conv;
+        } else if (fl & state::kNewFromGas) {
+          b.flags[c] = kInterface;
+          b.mass[c] = b.excess[c];
+        } else if (fl & state::kNewFromLiquid) {
+          double rho = 0.0;
+          for (int i = 0; i < kQ; ++i) rho += f[i * n + c];
+          b.flags[c] = kInterface;
+          b.mass[c] = rho + b.excess[c];
+          b.macro[c] = rho;
+        } else if (t == kInterface) {
+          b.flags[c] = static_cast<std::uint16_t>(kInterface | keep);
+          b.mass[c] += b.excess[c];
+        }
+      }
+  return conv;
+}
+
+// Stage 7. Spreads the pool share over interface cells and sets fill = m / rho.
+void FreeSurfaceStepper::finish_fill(Block &b, double share)
+{
+  for_interior(b, [&](std::size_t c) {
+    const std::uint8_t t = b.type(c);
+    if (t == kInterface) {
+      b.mass[c] += share;
+      b.fill[c] = b.mass[c] / b.macro[c];
+    } else if (t == kLiquid) {
+      b.fill[c] = 1.0;
+    } else {
+      b.fill[c] = 0.0;
+    }
+  });
+}
+
+void FreeSurfaceStepper::step()
+{
+  HaloExchange &halo = fluid_.halo();
+  std::vector<Block> &blocks = fluid_.blocks();
+  const KernelParams kp = make_kernel_params(fluid_.params(), opt_.thurey_exchange);
+
+  // 0. Coupling hook: moving solids re-voxelised, node forces written (see StepHooks).
+  if (hooks_.before_stream) hooks_.before_stream(fluid_);
+
+  // 1. Stream-collide with mass exchange and gas reconstruction (kernels.h). Reads pdf+ghosts,
+  //    flags+ghosts, fill+ghosts; writes the next grid (swapped in), mass, macro of interface
+  //    cells. The step's mass invariant and wall forces come from this sweep.
+  stats_ = stream_collide_all(fluid_, kp);
+  if (hooks_.after_stream) hooks_.after_stream(fluid_);
+
+  // 2. Mark conversions (hysteresis + forced). -> exchange flags, macro.
+  for (Block &b : blocks) mark_conversions(b);
+  halo.exchange(Field::kFlags);
+  halo.exchange(Field::kMacro);
+
+  // 3. Filling wins over emptying; gas next to filling cells is marked new. -> exchange flags.
+  for (Block &b : blocks) resolve_conflicts(b);
+  halo.exchange(Field::kFlags);
+
+  // 4. Close the layer: liquid next to emptying cells, refill new cells. -> exchange flags.
+  for (Block &b : blocks) close_layer(b);
+  halo.exchange(Field::kFlags);
+
+  // 5. Excess mass of converting cells, per unit weight. -> exchange excess.
+  double pooled = 0.0;
+  for (Block &b : blocks) pooled += compute_excess(b);
+  fluid_.add_to_excess_pool(pooled);
+  halo.exchange(Field::kExcess);
+
+  // 6. Receivers gather their shares, then conversions are applied (own cells only).
+  long long conv = 0;
+  for (Block &b : blocks) gather_excess(b);
+  for (Block &b : blocks) conv += apply_conversions(b);
+
+  // 7. Pool: spread evenly over all interface cells once there are any; then fill levels.
+  //    -> exchange flags (types), then neighbourhood bits -> exchange flags, fill, pdf.
+  halo.exchange(Field::kFlags);
+  long long n_if = 0;
+  for (Block &b : blocks) mark_interface_neighbourhood(b);
+  for (const Block &b : blocks) {
+    const Int3 e = b.extent();
+    for (int z = 0; z < e.z; ++z)
+      for (int y = 0; y < e.y; ++y)
+        for (int x = 0; x < e.x; ++x) n_if += b.type(b.index(x, y, z)) == kInterface;
+  }
+  n_if = halo.sum(n_if);
+  const double pool = halo.sum(fluid_.excess_pool());
+  double share = 0.0;
+  if (pool != 0.0 && n_if > 0) {
+    share = pool / static_cast<double>(n_if);
+    fluid_.pool_ref() = 0.0;
+  }
+  for (Block &b : blocks) finish_fill(b, share);
+  halo.exchange(Field::kFlags);
+  halo.exchange(Field::kFill);
+  halo.exchange(Field::kPdf);
+
+  stats_.conversions = halo.sum(conv);
+  stats_.step = ++step_;
+}
+
+}    // namespace lbfs

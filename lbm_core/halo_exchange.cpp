@@ -1,0 +1,181 @@
+#include "halo_exchange.h"
+
+#include <cstring>
+
+namespace lbfs {
+
+namespace {
+
+// Calls fn(n) for every cell index of region r, z slowest.
+template <class Fn> void for_region(const Block &b, const Region &r, Fn fn)
+{
+  for (int z = r.lo.z; z < r.hi.z; ++z)
+    for (int y = r.lo.y; y < r.hi.y; ++y) {
+      const std::size_t base = b.index(r.lo.x, y, z);
+      for (int x = 0; x < r.hi.x - r.lo.x; ++x) fn(base + x);
+    }
+}
+
+template <class T>
+void pack_typed(const T *data, std::size_t nc, int ncomp, const Block &b, const Region &r, T *out)
+{
+  for (int c = 0; c < ncomp; ++c) {
+    const T *src = data + c * nc;
+    for_region(b, r, [&](std::size_t n) { *out++ = src[n]; });
+  }
+}
+
+template <class T>
+void unpack_typed(T *data, std::size_t nc, int ncomp, const Block &b, const Region &r,
+                  const T *in, bool add)
+{
+  for (int c = 0; c < ncomp; ++c) {
+    T *dst = data + c * nc;
+    if (add)
+      for_region(b, r, [&](std::size_t n) { dst[n] = static_cast<T>(dst[n] + *in++); });
+    else
+      for_region(b, r, [&](std::size_t n) { dst[n] = *in++; });
+  }
+}
+
+}    // namespace
+
+Region HaloExchange::send_region(const Block &b, int d, int side)
+{
+  Region r;
+  const Int3 e = b.extent();
+  for (int a = 0; a < 3; ++a) {
+    if (a < d) {    // earlier phases already filled these ghosts: include them
+      r.lo[a] = -1;
+      r.hi[a] = e[a] + 1;
+    } else {
+      r.lo[a] = 0;
+      r.hi[a] = e[a];
+    }
+  }
+  r.lo[d] = side == 0 ? 0 : e[d] - 1;
+  r.hi[d] = r.lo[d] + 1;
+  return r;
+}
+
+Region HaloExchange::ghost_region(const Block &b, int d, int side)
+{
+  Region r = send_region(b, d, side);
+  r.lo[d] = side == 0 ? -1 : b.extent()[d];
+  r.hi[d] = r.lo[d] + 1;
+  return r;
+}
+
+void HaloExchange::pack(Block &b, Field f, const Region &r, std::vector<unsigned char> &buf)
+{
+  const Block::FieldView v = b.view(f);
+  if (!v.data) throw Error("lbfs::HaloExchange: field is not allocated");
+  buf.resize(r.count() * v.ncomp * v.elem_size);
+  if (v.elem_size == sizeof(double))
+    pack_typed(static_cast<const double *>(v.data), b.ncells(), v.ncomp, b, r,
+               reinterpret_cast<double *>(buf.data()));
+  else
+    pack_typed(static_cast<const std::uint16_t *>(v.data), b.ncells(), v.ncomp, b, r,
+               reinterpret_cast<std::uint16_t *>(buf.data()));
+}
+
+void HaloExchange::unpack(Block &b, Field f, const Region &r, const std::vector<unsigned char> &buf,
+                          bool add)
+{
+  const Block::FieldView v = b.view(f);
+  if (!v.data) throw Error("lbfs::HaloExchange: field is not allocated");
+  if (v.elem_size == sizeof(double))
+    unpack_typed(static_cast<double *>(v.data), b.ncells(), v.ncomp, b, r,
+                 reinterpret_cast<const double *>(buf.data()), add);
+  else
+    unpack_typed(static_cast<std::uint16_t *>(v.data), b.ncells(), v.ncomp, b, r,
+                 reinterpret_cast<const std::uint16_t *>(buf.data()), add);
+}
+
+void HaloExchange::zero(Block &b, Field f, const Region &r)
+{
+  const Block::FieldView v = b.view(f);
+  if (!v.data) return;
+  for (int c = 0; c < v.ncomp; ++c) {
+    unsigned char *base = static_cast<unsigned char *>(v.data) + c * b.ncells() * v.elem_size;
+    for_region(b, r, [&](std::size_t n) { std::memset(base + n * v.elem_size, 0, v.elem_size); });
+  }
+}
+
+std::vector<int> split_evenly(int n, int parts)
+{
+  if (parts < 1 || parts > n)
+    throw Error("lbfs: cannot split " + std::to_string(n) + " cells into " +
+                std::to_string(parts) + " sub-domains");
+  std::vector<int> off(parts + 1);
+  for (int p = 0; p <= parts; ++p) off[p] = static_cast<int>(static_cast<long long>(n) * p / parts);
+  return off;
+}
+
+LocalHaloExchange::LocalHaloExchange(const DomainSpec &domain, Int3 parts)
+    : domain_(domain), parts_(parts)
+{
+  std::array<std::vector<int>, 3> off;
+  for (int d = 0; d < 3; ++d) off[d] = split_evenly(domain.size[d], parts[d]);
+  for (int k = 0; k < parts.z; ++k)
+    for (int j = 0; j < parts.y; ++j)
+      for (int i = 0; i < parts.x; ++i)
+        blocks_.emplace_back(domain, Int3{off[0][i], off[1][j], off[2][k]},
+                             Int3{off[0][i + 1] - off[0][i], off[1][j + 1] - off[1][j],
+                                  off[2][k + 1] - off[2][k]});
+}
+
+int LocalHaloExchange::neighbour(int b, int d, int side) const
+{
+  Int3 p{b % parts_.x, (b / parts_.x) % parts_.y, b / (parts_.x * parts_.y)};
+  p[d] += side == 0 ? -1 : 1;
+  if (p[d] < 0 || p[d] >= parts_[d]) {
+    if (!domain_.periodic(d)) return -1;
+    p[d] = (p[d] + parts_[d]) % parts_[d];
+  }
+  return p.x + parts_.x * (p.y + parts_.y * p.z);
+}
+
+void LocalHaloExchange::exchange(Field f)
+{
+  const int nb = static_cast<int>(blocks_.size());
+  for (int d = 0; d < 3; ++d)
+    for (int b = 0; b < nb; ++b)
+      for (int side = 0; side < 2; ++side) {
+        const int to = neighbour(b, d, side);
+        if (to < 0) continue;
+        pack(blocks_[b], f, send_region(blocks_[b], d, side), buf_);
+        unpack(blocks_[to], f, ghost_region(blocks_[to], d, 1 - side), buf_, false);
+      }
+}
+
+void LocalHaloExchange::reverse_add(Field f)
+{
+  const int nb = static_cast<int>(blocks_.size());
+  for (int d = 2; d >= 0; --d) {
+    // Pack every ghost first: with a single periodic block the ghost and the owner slab of the
+    // same block are both touched in one phase.
+    std::vector<std::vector<unsigned char>> bufs(2 * nb);
+    for (int b = 0; b < nb; ++b)
+      for (int side = 0; side < 2; ++side) {
+        const Region g = ghost_region(blocks_[b], d, side);
+        if (neighbour(b, d, side) >= 0) pack(blocks_[b], f, g, bufs[2 * b + side]);
+        zero(blocks_[b], f, g);
+      }
+    for (int b = 0; b < nb; ++b)
+      for (int side = 0; side < 2; ++side) {
+        const int to = neighbour(b, d, side);
+        if (to < 0) continue;
+        unpack(blocks_[to], f, send_region(blocks_[to], d, 1 - side), bufs[2 * b + side], true);
+      }
+  }
+}
+
+std::vector<std::array<Int3, 2>> LocalHaloExchange::all_boxes()
+{
+  std::vector<std::array<Int3, 2>> out;
+  for (const Block &b : blocks_) out.push_back({b.offset(), b.extent()});
+  return out;
+}
+
+}    // namespace lbfs

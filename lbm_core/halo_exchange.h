@@ -1,0 +1,91 @@
+#pragma once
+// Ghost-layer exchange between the sub-boxes of a decomposed lattice.
+//
+// A HaloExchange owns the blocks of this process and knows their neighbours. Implementations:
+//   LocalHaloExchange - N blocks in one process (tests run a box as N sub-domains with it);
+//   MpiHaloExchange   - one block per rank on a Cartesian communicator (halo_exchange_mpi.h).
+// Both use the same three-phase scheme (x, then y including x ghosts, then z including x and y
+// ghosts), so edges and corners arrive without diagonal messages.
+
+#include "block.h"
+#include "types.h"
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace lbfs {
+
+// Half-open box of local coordinates.
+struct Region {
+  Int3 lo, hi;
+  std::size_t count() const
+  {
+    return static_cast<std::size_t>(hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  }
+};
+
+class HaloExchange {
+ public:
+  virtual ~HaloExchange() = default;
+
+  std::vector<Block> &blocks() { return blocks_; }
+  const std::vector<Block> &blocks() const { return blocks_; }
+
+  // Ghost cells <- owning cells (periodic faces wrap); ghosts on wall faces are left alone.
+  virtual void exchange(Field f) = 0;
+  // Owning cells += ghost cells, then ghosts are zeroed (for scattered accumulations).
+  virtual void reverse_add(Field f) = 0;
+
+  // Reductions over all processes.
+  virtual double sum(double local) = 0;
+  virtual double max(double local) = 0;
+  virtual long long sum(long long local) = 0;
+  // In-place element-wise sum of n values; implementations may override it with one message.
+  virtual void sum(double *v, int n)
+  {
+    for (int k = 0; k < n; ++k) v[k] = sum(v[k]);
+  }
+  // Boxes (offset, extent) of all blocks of all processes, in global order (for .pvti files).
+  virtual std::vector<std::array<Int3, 2>> all_boxes() = 0;
+  virtual int rank() const { return 0; }
+
+  // The send slab (interior cells next to face 2d+side) and the receive slab (ghost cells
+  // beyond it) of phase d of the three-phase scheme.
+  static Region send_region(const Block &b, int d, int side);
+  static Region ghost_region(const Block &b, int d, int side);
+  // Copy a region's elements of field f to/from a contiguous buffer.
+  static void pack(Block &b, Field f, const Region &r, std::vector<unsigned char> &buf);
+  static void unpack(Block &b, Field f, const Region &r, const std::vector<unsigned char> &buf,
+                     bool add);
+  static void zero(Block &b, Field f, const Region &r);
+
+ protected:
+  std::vector<Block> blocks_;
+};
+
+// Splits n cells into `parts` nearly equal pieces; returns the offsets (size parts + 1).
+std::vector<int> split_evenly(int n, int parts);
+
+class LocalHaloExchange : public HaloExchange {
+ public:
+  // Decomposes the box into parts.x * parts.y * parts.z blocks (x fastest).
+  LocalHaloExchange(const DomainSpec &domain, Int3 parts);
+
+  using HaloExchange::sum;
+  void exchange(Field f) override;
+  void reverse_add(Field f) override;
+  double sum(double local) override { return local; }
+  void sum(double *, int) override {}
+  double max(double local) override { return local; }
+  long long sum(long long local) override { return local; }
+  std::vector<std::array<Int3, 2>> all_boxes() override;
+
+ private:
+  int neighbour(int b, int d, int side) const;    // -1: none (wall face)
+  DomainSpec domain_;
+  Int3 parts_;
+  std::vector<unsigned char> buf_;
+};
+
+}    // namespace lbfs

@@ -1,0 +1,376 @@
+#include "kernels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace lbfs {
+
+using namespace d3q19;
+
+void KernelStats::add(const KernelStats &o)
+{
+  liquid_mass += o.liquid_mass;
+  interface_mass += o.interface_mass;
+  umax2 = std::max(umax2, o.umax2);
+  n_interface += o.n_interface;
+  for (int k = 0; k < 18; ++k) face_force[k] += o.face_force[k];
+  for (int k = 0; k < 3; ++k) obstacle_force[k] += o.obstacle_force[k];
+  non_finite = non_finite || o.non_finite;
+}
+
+namespace {
+
+// TRT collision with Guo forcing, pair-wise over opposite directions; BGK is wp == wm.
+// u must already contain the F/2 shift.
+inline void collide(double *f, double rho, double ux, double uy, double uz, double fx, double fy,
+                    double fz, double wp, double wm)
+{
+  const double uu = ux * ux + uy * uy + uz * uz;
+  const double uf = ux * fx + uy * fy + uz * fz;
+  const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
+  f[0] += wp * (kW[0] * rho * (1.0 - 1.5 * uu) - f[0]) - kp * kW[0] * 3.0 * uf;
+#pragma GCC unroll 9
+  for (int k = 1; k < kQ; k += 2) {
+    const double cu = kCx[k] * ux + kCy[k] * uy + kCz[k] * uz;
+    const double cf = kCx[k] * fx + kCy[k] * fy + kCz[k] * fz;
+    const double w = kW[k];
+    const double fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
+    const double eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+    const double eqm = w * rho * 3.0 * cu;
+    const double dp = wp * (eqp - fp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
+    const double dm = wm * (eqm - fm) + km * w * 3.0 * cf;
+    f[k] += dp + dm;
+    f[k + 1] += dp - dm;
+  }
+}
+
+// Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
+template <bool kNodeForce>
+void fast_row(const Block &b, const double *a, double *out, std::size_t base, int nx,
+              const KernelParams &p, const double *nf, double &mass, double &umax2)
+{
+  const std::size_t n = b.ncells();
+  const double *src[kQ];
+  double *dst[kQ];
+  for (int i = 0; i < kQ; ++i) {
+    src[i] = a + i * n + base - b.neighbour_offset(i);
+    dst[i] = out + i * n + base;
+  }
+  const double *nfx = kNodeForce ? nf + base : nullptr;
+  const double *nfy = kNodeForce ? nf + n + base : nullptr;
+  const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
+  double m = 0.0, um = 0.0;
+#pragma omp simd reduction(+ : m) reduction(max : um)
+  for (int x = 0; x < nx; ++x) {
+    double f[kQ];
+#pragma GCC unroll 19
+    for (int i = 0; i < kQ; ++i) f[i] = src[i][x];
+    double rho = 0.0, jx = 0.0, jy = 0.0, jz = 0.0;
+#pragma GCC unroll 19
+    for (int i = 0; i < kQ; ++i) {
+      rho += f[i];
+      jx += kCx[i] * f[i];
+      jy += kCy[i] * f[i];
+      jz += kCz[i] * f[i];
+    }
+    double fx = p.force[0], fy = p.force[1], fz = p.force[2];
+    if (kNodeForce) {
+      fx += nfx[x];
+      fy += nfy[x];
+      fz += nfz[x];
+    }
+    const double inv = 1.0 / rho;
+    const double ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv,
+                 uz = (jz + 0.5 * fz) * inv;
+    collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
+#pragma GCC unroll 19
+    for (int i = 0; i < kQ; ++i) dst[i][x] = f[i];
+    m += rho;
+    um = std::max(um, ux * ux + uy * uy + uz * uz);
+  }
+  mass += m;
+  umax2 = std::max(umax2, um);
+}
+
+// Class of an interface cell for Thuerey's modified mass exchange.
+inline int fs_class(std::uint16_t fl)
+{
+  const bool no_liq = fl & state::kNoLiquidNb, no_gas = fl & state::kNoGasNb;
+  if (no_liq && !no_gas) return 1;    // should empty
+  if (no_gas && !no_liq) return 2;    // should fill
+  return 0;
+}
+
+// Mass flowing into x across one interface-interface link (Thuerey 2007, table 4.1).
+inline double exchange_ii(int cx, int cs, double in, double out)
+{
+  if (cx == cs) return in - out;
+  if (cx == 0) return cs == 1 ? in : -out;
+  if (cx == 1) return -out;
+  return in;    // cx == 2
+}
+
+inline int dir_of(int cx, int cy, int cz)
+{
+  for (int i = 0; i < kQ; ++i)
+    if (kCx[i] == cx && kCy[i] == cy && kCz[i] == cz) return i;
+  return -1;
+}
+
+struct DirTable {
+  int flip[8][kQ];    // flip[mask][i]: direction i with the components in mask (bit d) negated
+  DirTable()
+  {
+    for (int m = 0; m < 8; ++m)
+      for (int i = 0; i < kQ; ++i)
+        flip[m][i] = dir_of((m & 1) ? -kCx[i] : kCx[i], (m & 2) ? -kCy[i] : kCy[i],
+                            (m & 4) ? -kCz[i] : kCz[i]);
+  }
+};
+const DirTable kDirs;
+
+// General cell: any mix of neighbour kinds.
+void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx, int ly, int lz,
+                  const KernelParams &p, KernelStats &st)
+{
+  const std::size_t n = b.ncells();
+  const std::uint16_t fl = b.flags[c];
+  const std::uint8_t t = static_cast<std::uint8_t>(fl & 0xFF);
+  const bool iface = t == kInterface;
+  const DomainSpec &dom = b.domain();
+  const Int3 off = b.offset();
+  // Previous (post-collision) state of the cell, computed only if a link needs it.
+  bool have_old = false;
+  double rho_old = 0.0, uo[3] = {0, 0, 0};
+  auto old_state = [&]() {
+    if (have_old) return;
+    double r = 0.0, j[3] = {0, 0, 0};
+    for (int i = 0; i < kQ; ++i) {
+      const double v = a[i * n + c];
+      r += v;
+      j[0] += kCx[i] * v;
+      j[1] += kCy[i] * v;
+      j[2] += kCz[i] * v;
+    }
+    rho_old = r;
+    for (int d = 0; d < 3; ++d) uo[d] = r > 0.0 ? j[d] / r : 0.0;
+    have_old = true;
+  };
+  auto add_face = [&](int mask_out, const int gs[3], const double mom[3]) {
+    // Momentum to a box wall: each component goes to the face of its axis if the source lies
+    // beyond that face, else to the first face the source lies beyond (edges are split by axis).
+    int first = -1;
+    for (int d = 0; d < 3; ++d)
+      if (mask_out & (1 << d)) {
+        first = d;
+        break;
+      }
+    for (int d = 0; d < 3; ++d) {
+      const int ax = (mask_out & (1 << d)) ? d : first;
+      const int side = gs[ax] < 0 ? 0 : 1;
+      st.face_force[3 * (2 * ax + side) + d] += mom[d];
+    }
+  };
+
+  const int cls = iface ? fs_class(fl) : 0;
+  const double phi = b.fill[c];
+  double f[kQ];
+  double dm = 0.0;
+  f[0] = a[c];
+  for (int i = 1; i < kQ; ++i) {
+    const int io = opposite(i);
+    const std::size_t s = c - b.neighbour_offset(i);
+    const std::uint16_t fs = b.flags[s];
+    const std::uint8_t ts = static_cast<std::uint8_t>(fs & 0xFF);
+    const double out_pop = a[io * n + c];    // leaves x towards s
+    if (ts == kLiquid || ts == kInterface) {
+      f[i] = a[i * n + s];
+      if (iface) {
+        if (ts == kLiquid)
+          dm += f[i] - out_pop;
+        else {
+          const double alpha = 0.5 * (phi + b.fill[s]);
+          dm += alpha * (p.thurey_exchange ? exchange_ii(cls, fs_class(fs), f[i], out_pop)
+                                           : f[i] - out_pop);
+        }
+      }
+      continue;
+    }
+    if (ts == kGas) {
+      // Koerner: the gas side is in equilibrium at the atmosphere density and our velocity.
+      old_state();
+      f[i] = feq(i, p.rho_gas, uo[0], uo[1], uo[2]) + feq(io, p.rho_gas, uo[0], uo[1], uo[2]) -
+             out_pop;
+      continue;
+    }
+    // Solid neighbour: global coordinates of the source tell box walls from inner solids.
+    const int gs[3] = {off.x + lx - kCx[i], off.y + ly - kCy[i], off.z + lz - kCz[i]};
+    int outside = 0;
+    for (int d = 0; d < 3; ++d)
+      if (gs[d] < 0 || gs[d] >= dom.size[d]) outside |= 1 << d;
+    const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
+    if (ts == kFreeSlipWall && outside) {
+      // Specular reflection: mirror the free-slip axes back onto our own plane.
+      int mask = 0;
+      for (int d = 0; d < 3; ++d)
+        if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip)
+          mask |= 1 << d;
+      const int im = kDirs.flip[mask][i];
+      const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i],
+                mz = (mask & 4) ? 0 : -kCz[i];
+      const std::size_t sm = b.index(lx + mx, ly + my, lz + mz);
+      const std::uint8_t tm = b.type(sm);
+      if (tm == kLiquid || tm == kInterface) {
+        f[i] = a[im * n + sm];
+        const double g = f[i] - kW[i] * p.rho_gas;
+        const double mom[3] = {g * (kCx[im] - cin[0]), g * (kCy[im] - cin[1]),
+                               g * (kCz[im] - cin[2])};
+        add_face(outside, gs, mom);
+        continue;
+      }
+      // Mirror source not fluid (corner with a no-slip face): fall back to bounce-back.
+    }
+    f[i] = out_pop;
+    double uw_dot = 0.0;
+    if (is_moving_solid(ts) && !b.solid_velocity.empty()) {
+      old_state();
+      uw_dot = cin[0] * b.solid_velocity[s] + cin[1] * b.solid_velocity[n + s] +
+               cin[2] * b.solid_velocity[2 * n + s];
+      f[i] += 6.0 * kW[i] * rho_old * uw_dot;
+    }
+    // Gauge momentum given to the solid: out (towards it) minus in (back), ambient removed.
+    const double g = -(out_pop + f[i]) + 2.0 * kW[i] * p.rho_gas;
+    const double mom[3] = {g * cin[0], g * cin[1], g * cin[2]};
+    if (outside) {
+      add_face(outside, gs, mom);
+    } else if (is_moving_solid(ts) && !b.solid_force.empty()) {
+      for (int d = 0; d < 3; ++d) {
+#pragma omp atomic
+        b.solid_force[d * n + s] += mom[d];
+      }
+    } else {
+      for (int d = 0; d < 3; ++d) st.obstacle_force[d] += mom[d];
+    }
+  }
+  double rho = 0.0, j[3] = {0, 0, 0};
+  for (int i = 0; i < kQ; ++i) {
+    rho += f[i];
+    j[0] += kCx[i] * f[i];
+    j[1] += kCy[i] * f[i];
+    j[2] += kCz[i] * f[i];
+  }
+  const double wf = iface ? std::clamp(phi, 0.0, 1.0) : 1.0;    // Koerner: force times fill
+  double F[3] = {p.force[0] * wf, p.force[1] * wf, p.force[2] * wf};
+  if (!b.node_force.empty())
+    for (int d = 0; d < 3; ++d) F[d] += b.node_force[d * n + c];
+  const double inv = 1.0 / rho;
+  const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,
+               uz = (j[2] + 0.5 * F[2]) * inv;
+  collide(f, rho, ux, uy, uz, F[0], F[1], F[2], p.omega_plus, p.omega_minus);
+  for (int i = 0; i < kQ; ++i) out[i * n + c] = f[i];
+  const double u2 = ux * ux + uy * uy + uz * uz;
+  st.umax2 = std::max(st.umax2, u2);
+  if (!std::isfinite(rho) || !std::isfinite(u2) || !(rho > 0.0)) st.non_finite = true;
+  if (iface) {
+    b.mass[c] += dm;
+    b.macro[c] = rho;
+    b.macro[n + c] = ux;
+    b.macro[2 * n + c] = uy;
+    b.macro[3 * n + c] = uz;
+    st.interface_mass += b.mass[c];
+    ++st.n_interface;
+  } else {
+    st.liquid_mass += rho;
+  }
+}
+
+}    // namespace
+
+KernelStats stream_collide(Block &b, const KernelParams &p)
+{
+  const Int3 e = b.extent();
+  const Int3 se = b.stride_extent();
+  const double *a = b.pdf();
+  double *out = b.pdf_next();
+  // Rows (including ghost rows) made only of plain liquid cells.
+  std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
+#pragma omp parallel for schedule(static)
+  for (int r = 0; r < se.y * se.z; ++r) {
+    const std::uint16_t *fl = b.flags.data() + static_cast<std::size_t>(r) * se.x;
+    bool all = true;
+    for (int x = 0; x < se.x; ++x) all = all && fl[x] == kLiquid;
+    row_liquid[r] = all;
+  }
+  const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
+
+  KernelStats total;
+  double lm = 0.0, im = 0.0, um = 0.0, ff[18] = {}, of[3] = {};
+  long long nif = 0;
+  bool bad = false;
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : lm, im, nif, ff[:18], of[:3]) \
+    reduction(max : um) reduction(|| : bad)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y) {
+      bool fast = true;
+      for (int dz = 0; dz < 3 && fast; ++dz)
+        for (int dy = 0; dy < 3 && fast; ++dy)
+          fast = row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
+      const std::size_t base = b.index(0, y, z);
+      if (fast) {
+        double m = 0.0, u2 = 0.0;
+        if (nf)
+          fast_row<true>(b, a, out, base, e.x, p, nf, m, u2);
+        else
+          fast_row<false>(b, a, out, base, e.x, p, nullptr, m, u2);
+        lm += m;
+        um = std::max(um, u2);
+        if (!std::isfinite(m) || !std::isfinite(u2)) bad = true;
+        continue;
+      }
+      KernelStats st;
+      for (int x = 0; x < e.x; ++x) {
+        const std::uint8_t t = b.type(base + x);
+        if (t == kLiquid || t == kInterface) general_cell(b, a, out, base + x, x, y, z, p, st);
+      }
+      lm += st.liquid_mass;
+      im += st.interface_mass;
+      um = std::max(um, st.umax2);
+      nif += st.n_interface;
+      for (int k = 0; k < 18; ++k) ff[k] += st.face_force[k];
+      for (int k = 0; k < 3; ++k) of[k] += st.obstacle_force[k];
+      bad = bad || st.non_finite;
+    }
+  total.liquid_mass = lm;
+  total.interface_mass = im;
+  total.umax2 = um;
+  total.n_interface = nif;
+  for (int k = 0; k < 18; ++k) total.face_force[k] = ff[k];
+  for (int k = 0; k < 3; ++k) total.obstacle_force[k] = of[k];
+  total.non_finite = bad || !std::isfinite(lm) || !std::isfinite(im);
+  return total;
+}
+
+void mark_interface_neighbourhood(Block &b)
+{
+  const Int3 e = b.extent();
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const std::size_t c = b.index(x, y, z);
+        if (b.type(c) != kInterface) continue;
+        bool gas = false, liq = false;
+        for (int i = 1; i < kQ; ++i) {
+          const std::uint8_t t = b.type(c + b.neighbour_offset(i));
+          gas = gas || t == kGas;
+          liq = liq || t == kLiquid;
+        }
+        std::uint16_t fl = static_cast<std::uint16_t>(b.flags[c] & ~(state::kNoGasNb | state::kNoLiquidNb));
+        if (!gas) fl |= state::kNoGasNb;
+        if (!liq) fl |= state::kNoLiquidNb;
+        b.flags[c] = fl;
+      }
+}
+
+}    // namespace lbfs

@@ -1,0 +1,41 @@
+#pragma once
+// Per-block kernels. Pure functions of a Block plus parameters; the steppers call them in order.
+
+#include "block.h"
+
+#include <array>
+
+namespace lbfs {
+
+struct KernelParams {
+  double omega_plus = 1.0;     // 1/tau
+  double omega_minus = 1.0;    // TRT antisymmetric rate (= omega_plus for BGK)
+  double force[3] = {0, 0, 0}; // rho0 * g
+  double rho_gas = 1.0;
+  bool thurey_exchange = true; // modified mass exchange for lonely interface cells
+};
+
+struct KernelStats {
+  double liquid_mass = 0.0;       // sum of rho over liquid cells (post-stream)
+  double interface_mass = 0.0;    // sum of m over interface cells after mass exchange
+  double umax2 = 0.0;             // max |u|^2 over fluid cells
+  long long n_interface = 0;
+  // Gauge momentum-exchange force on each box face (-x,+x,-y,+y,-z,+z), 3 components each.
+  std::array<double, 18> face_force{};
+  std::array<double, 3> obstacle_force{};    // on static kObstacle cells
+  bool non_finite = false;
+  void add(const KernelStats &o);
+};
+
+// Fused pull-stream + collide from the current grid into the next grid for all interior cells;
+// interface cells also exchange mass (Koerner, with Thuerey's table), reconstruct links from gas,
+// and store rho and u in Block::macro. Wall, obstacle and moving-solid links bounce back.
+// Reads: pdf (with ghosts), flags, fill (with ghosts), node_force, solid_velocity.
+// Writes: pdf_next (interior), mass and macro (interface cells), solid_force (atomic adds,
+// ghost solid nodes included: reverse_add(kSolidForce) afterwards).
+KernelStats stream_collide(Block &b, const KernelParams &p);
+
+// Sets kNoGasNb / kNoLiquidNb on interior interface cells from the neighbours' types.
+void mark_interface_neighbourhood(Block &b);
+
+}    // namespace lbfs

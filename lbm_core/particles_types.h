@@ -1,0 +1,54 @@
+#pragma once
+// Plain data exchanged between the particle couplings of lbm_core and their caller (the LAMMPS
+// fix). Lattice units, global lattice coordinates: the node of global cell (i, j, k) sits at
+// position (i, j, k); a body at x covers the nodes r with |r - x| < radius (minimum image on
+// periodic axes). See docs/lbm_core_particles.md.
+
+#include "types.h"
+
+#include <cmath>
+#include <cstddef>
+
+namespace lbfs {
+
+// Rigid sphere as the caller knows it at the start of a step.
+struct SphereState {
+  double x[3] = {0, 0, 0};        // centre
+  double v[3] = {0, 0, 0};        // translational velocity
+  double omega[3] = {0, 0, 0};    // angular velocity
+  double radius = 0.0;
+};
+
+// Hydrodynamic load on one sphere from the blocks of this process (sum over ranks yourself).
+struct SphereLoad {
+  double force[3] = {0, 0, 0};
+  double torque[3] = {0, 0, 0};    // about the sphere centre
+};
+
+namespace particles {
+
+// Minimum-image displacement r - c along axis d of a box of n cells (periodic or not).
+inline double displacement(double r, double c, int n, bool periodic)
+{
+  double d = r - c;
+  if (periodic) d -= n * std::floor(d / n + 0.5);
+  return d;
+}
+
+// Global coordinate of local coordinate l of a block at offset o, wrapped on periodic axes.
+inline int wrap(int g, int n, bool periodic)
+{
+  if (!periodic) return g;
+  g %= n;
+  return g < 0 ? g + n : g;
+}
+
+inline void cross(const double a[3], const double b[3], double out[3])
+{
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+}    // namespace particles
+}    // namespace lbfs

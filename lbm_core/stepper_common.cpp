@@ -1,0 +1,56 @@
+#include "stepper_common.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace lbfs {
+
+KernelParams make_kernel_params(const FluidParams &p, bool thurey)
+{
+  KernelParams k;
+  k.omega_plus = 1.0 / p.tau;
+  // TRT: Lambda = (tau+ - 1/2)(tau- - 1/2).
+  k.omega_minus = p.collision == Collision::kTrt ? 1.0 / (p.trt_magic / (p.tau - 0.5) + 0.5)
+                                                 : k.omega_plus;
+  for (int d = 0; d < 3; ++d) k.force[d] = p.rho0 * p.gravity[d];
+  k.rho_gas = p.rho_gas;
+  k.thurey_exchange = thurey;
+  return k;
+}
+
+StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp)
+{
+  HaloExchange &halo = fluid.halo();
+  if (fluid.has_moving_solids())
+    for (Block &b : fluid.blocks()) std::fill(b.solid_force.begin(), b.solid_force.end(), 0.0);
+  KernelStats ks;
+  for (Block &b : fluid.blocks()) ks.add(stream_collide(b, kp));
+  for (Block &b : fluid.blocks()) b.swap_pdf();
+  if (fluid.has_moving_solids()) halo.reverse_add(Field::kSolidForce);
+
+  double red[23];
+  red[0] = ks.liquid_mass + ks.interface_mass + fluid.excess_pool();
+  for (int k = 0; k < 18; ++k) red[1 + k] = ks.face_force[k];
+  for (int k = 0; k < 3; ++k) red[19 + k] = ks.obstacle_force[k];
+  red[22] = ks.non_finite ? 1.0 : 0.0;
+  halo.sum(red, 23);
+  StepStats st;
+  st.mass = red[0];
+  for (int f = 0; f < 6; ++f)
+    for (int d = 0; d < 3; ++d) st.wall_force[f][d] = red[1 + 3 * f + d];
+  for (int d = 0; d < 3; ++d) st.obstacle_force[d] = red[19 + d];
+  st.max_velocity = std::sqrt(halo.max(ks.umax2));
+  st.n_interface = halo.sum(ks.n_interface);
+  const bool bad = red[22] > 0.0 || !std::isfinite(st.mass) || !std::isfinite(st.max_velocity) ||
+                   st.max_velocity > fluid.params().max_velocity;
+  if (bad) {
+    fluid.check_state();    // throws naming the first bad cell of this process
+    std::ostringstream msg;
+    msg << "lbfs: fluid unstable (max |u| = " << st.max_velocity << ", mass = " << st.mass
+        << "); the first bad cell is on another process";
+    throw UnstableError(msg.str(), {-1, -1, -1});
+  }
+  return st;
+}
+
+}    // namespace lbfs

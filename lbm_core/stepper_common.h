@@ -1,0 +1,39 @@
+#pragma once
+// Pieces shared by the steppers (internal header).
+
+#include "fluid.h"
+#include "kernels.h"
+
+#include <functional>
+
+namespace lbfs {
+
+// Diagnostics of the last step, summed over all processes.
+struct StepStats {
+  long long step = 0;
+  double mass = 0.0;           // liquid rho + interface m + excess pool, measured in the step
+  double max_velocity = 0.0;   // max |u| (force-shifted velocity of the collision)
+  long long n_interface = 0;
+  std::array<Vec3, 6> wall_force{};   // gauge momentum-exchange force on each box face
+  Vec3 obstacle_force{0.0, 0.0, 0.0}; // on static kObstacle cells
+  long long conversions = 0;          // interface cells converted in the step (free surface)
+};
+
+// Extension points for coupling code (moving bounce-back spheres, direct forcing):
+//  before_stream: after the previous step's halo exchange, before streaming: re-voxelise
+//    moving solids (set cell types, solid_velocity, cover/uncover with mass from/to the pool via
+//    Fluid::add_to_excess_pool), write node_force. Must leave ghosts consistent (exchange what it
+//    changes: kFlags, kSolidVelocity, kNodeForce, kPdf of uncovered cells).
+//  after_stream: right after stream-collide; Block::solid_force holds this step's
+//    momentum-exchange force per solid node (already reverse-added into owned cells).
+struct StepHooks {
+  std::function<void(Fluid &)> before_stream;
+  std::function<void(Fluid &)> after_stream;
+};
+
+KernelParams make_kernel_params(const FluidParams &p, bool thurey);
+// Stage "stream-collide" of all blocks, then swap grids; returns reduced stats and throws
+// UnstableError on a non-finite or too fast cell.
+StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp);
+
+}    // namespace lbfs

@@ -1,0 +1,204 @@
+// Single-phase physics of lbm_core: Poiseuille (analytic profile, second-order convergence),
+// shear-wave decay (viscosity), free-slip walls, input validation, instability reporting.
+
+#include "lbm_core/liquid_stepper.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace lbfs {
+namespace {
+
+using test::box;
+
+// Body-force driven channel between no-slip walls at the z faces (half-way bounce-back):
+// u(z) = g/(2 nu) * zeta (H - zeta), zeta = z + 1/2. Returns the relative L2 error at steady state.
+double poiseuille_error(int h, Collision coll, double tau, Int3 parts = {1, 1, 1},
+                        double magic = 0.25)
+{
+  FluidParams p;
+  p.tau = tau;
+  p.collision = coll;
+  p.trt_magic = magic;
+  const double umax = 0.01;
+  const double nu = p.viscosity();
+  p.gravity = {8.0 * nu * umax / (h * h), 0.0, 0.0};
+  auto fluid = Fluid::make_local(box(2, 1, h, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip),
+                                 p, parts);
+  fluid->initialize([](Int3) { return CellInit{}; });
+  LiquidStepper stepper(*fluid);
+  const int steps = static_cast<int>(6.0 * h * h / nu);    // ~ 6 diffusion times: e^-59 left
+  for (int s = 0; s < steps; ++s) stepper.step();
+  double num = 0.0, den = 0.0;
+  for (int z = 0; z < h; ++z) {
+    const double zeta = z + 0.5;
+    const double exact = p.gravity[0] / (2.0 * nu) * zeta * (h - zeta);
+    const double u = fluid->sample({0, 0, z}).u[0];
+    num += (u - exact) * (u - exact);
+    den += exact * exact;
+  }
+  return std::sqrt(num / den);
+}
+
+TEST(Poiseuille, TrtWallErrorIndependentOfViscosity)
+{
+  // Ginzburg: with TRT the bounce-back error depends on Lambda only, not on tau; Lambda = 3/16
+  // puts the wall exactly half-way for Poiseuille flow (only round-off and the e^-59 transient
+  // remain, hence 1e-9). Lambda = 1/4 (our default, chosen for stability) keeps a tau-free
+  // O(1/H^2) error: equal for tau = 0.6 and 1.5 to 1e-6 relative, and second order.
+  const double exact316 = poiseuille_error(16, Collision::kTrt, 0.8, {1, 1, 1}, 3.0 / 16.0);
+  const double e06 = poiseuille_error(16, Collision::kTrt, 0.6);
+  const double e15 = poiseuille_error(16, Collision::kTrt, 1.5);
+  const double e8 = poiseuille_error(8, Collision::kTrt, 1.0);
+  std::printf("[ measured ] Poiseuille TRT L=3/16: %.3e; L=1/4 H=16 tau .6/1.5: %.6e %.6e; H=8 %.4e\n",
+              exact316, e06, e15, e8);
+  EXPECT_LT(exact316, 1e-9);
+  EXPECT_NEAR(e06 / e15, 1.0, 1e-6);
+  EXPECT_NEAR(std::log2(e8 / e15), 2.0, 0.2);
+}
+
+TEST(Poiseuille, BgkSecondOrderConvergence)
+{
+  // BGK puts the bounce-back wall at a tau-dependent distance from the half-way point; the error
+  // of that slip falls as 1/H^2. Expect observed order 2 +- 0.2 and a small error at H=32.
+  const double tau = 1.2;
+  const double e8 = poiseuille_error(8, Collision::kBgk, tau);
+  const double e16 = poiseuille_error(16, Collision::kBgk, tau);
+  const double e32 = poiseuille_error(32, Collision::kBgk, tau);
+  const double o1 = std::log2(e8 / e16), o2 = std::log2(e16 / e32);
+  std::printf("[ measured ] Poiseuille BGK tau=%.2f errors %.3e %.3e %.3e orders %.3f %.3f\n", tau, e8,
+              e16, e32, o1, o2);
+  EXPECT_NEAR(o1, 2.0, 0.2);
+  EXPECT_NEAR(o2, 2.0, 0.2);
+  EXPECT_LT(e32, 5e-3);
+}
+
+TEST(Poiseuille, DecomposedChannelMatches)
+{
+  // Same channel on 4 sub-domains along z: the wall faces and the inner halos must give the
+  // same answer as one block.
+  const double e1 = poiseuille_error(16, Collision::kBgk, 1.2);
+  const double e4 = poiseuille_error(16, Collision::kBgk, 1.2, {2, 1, 4});
+  EXPECT_DOUBLE_EQ(e1, e4);
+}
+
+// Shear wave u_x = U sin(k z) in a periodic box decays as exp(-nu k^2 t).
+double shear_wave_viscosity(Collision coll, double tau, int l)
+{
+  FluidParams p;
+  p.tau = tau;
+  p.collision = coll;
+  auto fluid = Fluid::make_local(box(2, 2, l, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  const double k = 2.0 * M_PI / l, u0 = 1e-3;
+  fluid->initialize([&](Int3 g) {
+    CellInit c;
+    c.u = {u0 * std::sin(k * (g.z + 0.0)), 0.0, 0.0};
+    return c;
+  });
+  auto amplitude = [&]() {
+    double a = 0.0;
+    for (int z = 0; z < l; ++z) a += fluid->sample({0, 0, z}).u[0] * std::sin(k * z);
+    return 2.0 * a / l;
+  };
+  LiquidStepper stepper(*fluid);
+  // Skip the first steps: f^eq start lacks the non-equilibrium part (short transient).
+  for (int s = 0; s < 20; ++s) stepper.step();
+  const double a1 = amplitude();
+  const int steps = static_cast<int>(1.0 / (p.viscosity() * k * k));
+  for (int s = 0; s < steps; ++s) stepper.step();
+  const double a2 = amplitude();
+  return std::log(a1 / a2) / (k * k * steps);
+}
+
+TEST(ShearWave, ViscosityMatchesTau)
+{
+  // The lattice dispersion error of the decay rate is O((k dx)^2) ~ 1e-3 at 64 cells per
+  // wavelength; 1 % is a clear pass/fail margin against a wrong tau-nu relation (a 1/2 shift
+  // in tau changes nu by > 50 %).
+  for (Collision coll : {Collision::kBgk, Collision::kTrt})
+    for (double tau : {0.56, 0.8, 1.5}) {
+      const double nu = shear_wave_viscosity(coll, tau, 64);
+      const double expect = (tau - 0.5) / 3.0;
+      std::printf("[ measured ] shear wave %s tau=%.2f nu=%.6f expected %.6f (rel %.2e)\n",
+                  coll == Collision::kBgk ? "BGK" : "TRT", tau, nu, expect, nu / expect - 1.0);
+      EXPECT_NEAR(nu / expect, 1.0, 0.01);
+    }
+}
+
+TEST(FreeSlip, ChannelAcceleratesWithoutDrag)
+{
+  // Free-slip walls exert no shear: a body force accelerates the whole channel uniformly,
+  // u = g t exactly (momentum conservation), with no profile. The velocity of the Guo scheme is
+  // the one at the collision of the last step, centred at t = N - 1/2.
+  FluidParams p;
+  p.tau = 0.8;
+  p.gravity = {1e-5, 0.0, 0.0};
+  auto fluid = Fluid::make_local(box(2, 6, 8, FaceType::kPeriodic, FaceType::kFreeSlip, FaceType::kFreeSlip), p);
+  fluid->initialize([](Int3) { return CellInit{}; });
+  LiquidStepper stepper(*fluid);
+  const int steps = 500;
+  for (int s = 0; s < steps; ++s) stepper.step();
+  for (int y = 0; y < 6; ++y)
+    for (int z = 0; z < 8; ++z) EXPECT_NEAR(fluid->sample({1, y, z}).u[0], 1e-5 * (steps - 0.5), 1e-12);
+  // The walls take no tangential force; normal forces vanish at rest pressure (gauge rho_gas=1).
+  EXPECT_NEAR(stepper.stats().wall_force[kZm][0], 0.0, 1e-13);
+}
+
+TEST(Validation, BadParametersThrow)
+{
+  FluidParams p;
+  p.tau = 0.5;
+  auto spec = box(4, 4, 4, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic);
+  EXPECT_THROW(Fluid::make_local(spec, p), Error);
+  p.tau = 0.8;
+  p.rho_gas = 0.0;
+  EXPECT_THROW(Fluid::make_local(spec, p), Error);
+  p.rho_gas = 1.0;
+  spec.faces[kXm] = FaceType::kNoSlip;    // periodic +x without periodic -x
+  EXPECT_THROW(Fluid::make_local(spec, p), Error);
+  spec.faces[kXm] = FaceType::kPeriodic;
+  EXPECT_THROW(Fluid::make_local(spec, p, {5, 1, 1}), Error);    // more parts than cells
+}
+
+TEST(Diagnostics, NonFiniteCellIsNamed)
+{
+  FluidParams p;
+  auto fluid = Fluid::make_local(box(6, 5, 4, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p, {2, 1, 1});
+  fluid->initialize([](Int3) { return CellInit{}; });
+  // Poison one PDF of global cell (4, 2, 1) (in the second block).
+  Block &b = fluid->blocks()[1];
+  b.f(3, b.index(4 - b.offset().x, 2, 1)) = std::nan("");
+  LiquidStepper stepper(*fluid);
+  try {
+    stepper.step();
+    FAIL() << "a NaN went unnoticed";
+  } catch (const UnstableError &e) {
+    // After one step the NaN has streamed to the neighbour in +y; the scan names the first
+    // bad cell in block order, which is one of the two.
+    const Int3 c = e.cell();
+    EXPECT_EQ(c.x, 4);
+    EXPECT_TRUE(c.y == 2 || c.y == 3) << e.what();
+    EXPECT_EQ(c.z, 1);
+    EXPECT_NE(std::string(e.what()).find("(4,"), std::string::npos);
+  }
+}
+
+TEST(Diagnostics, TooFastFlowStops)
+{
+  FluidParams p;
+  p.max_velocity = 0.1;
+  auto fluid = Fluid::make_local(box(4, 4, 4, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  fluid->initialize([](Int3) {
+    CellInit c;
+    c.u = {0.15, 0.0, 0.0};
+    return c;
+  });
+  LiquidStepper stepper(*fluid);
+  EXPECT_THROW(stepper.step(), UnstableError);
+}
+
+}    // namespace
+}    // namespace lbfs
