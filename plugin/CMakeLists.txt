@@ -45,6 +45,10 @@ target_include_directories(lbfsplugin PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
 target_link_libraries(lbfsplugin PRIVATE lbfs_lammps lbfs_warnings OpenMP::OpenMP_CXX)
 if(TARGET lbm_core)
   target_link_libraries(lbfsplugin PRIVATE lbm_core)
+  # LAMMPS-side helpers that need lbm_core (fix lb/freesurface's halo exchange, ...).
+  file(GLOB LBFS_CORE_HELPERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/lbfs_*_exchange.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/lbfs_fluid_*.cpp")
+  target_sources(lbfsplugin PRIVATE ${LBFS_CORE_HELPERS})
 endif()
 if(NOT LBFS_SANITIZE)
   target_link_options(lbfsplugin PRIVATE "LINKER:-z,defs")    # no unresolved symbol may hide
