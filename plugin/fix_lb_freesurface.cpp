@@ -1,0 +1,890 @@
+/* ----------------------------------------------------------------------
+   LBFS: fix lb/freesurface. The plumbing between LAMMPS and lbm_core:
+   keywords and units, the lattice on LAMMPS's processor grid, the Verlet hooks, the global
+   output vector, per-atom hydrodynamic forces, and the rank-count independent restart.
+   The physics lives in lbm_core (docs/lbm_core.md); this file only converts and moves data.
+------------------------------------------------------------------------- */
+
+#include "fix_lb_freesurface.h"
+
+#include "lbfs_halo_exchange.h"
+
+#include "lbm_core/fluid.h"
+#include "lbm_core/free_surface_stepper.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "region.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+
+constexpr int kFacePeriodic = 0, kFaceNoSlip = 1, kFaceFreeSlip = 2;
+const char *const kFaceNames[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+const char *const kFaceTypeNames[3] = {"periodic", "noslip", "freeslip"};
+
+// Layout of the restart record (doubles): a header, then per cell in global order (x fastest)
+// kCellRecord values: 19 PDFs of the current grid, flag word, fill, mass, macro (4), excess (4).
+constexpr double kRestartMagic = 20211205.0;
+constexpr double kRestartVersion = 1.0;
+constexpr int kHeader = 10;
+constexpr int kCellRecord = lbfs::d3q19::kQ + 1 + 1 + 1 + 4 + 4;
+
+// Output vector indices (0-based here, 1-based in the docs).
+constexpr int kOutBodyForce = 0;     // 3
+constexpr int kOutBodyTorque = 3;    // 3
+constexpr int kOutWallForce = 6;     // 18: face-major, xlo xhi ylo yhi zlo zhi, then x y z
+constexpr int kOutMass = 24;
+constexpr int kOutInterface = 25;
+constexpr int kOutMaxSpeed = 26;
+constexpr int kOutBodySpeed = 27;
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+struct FixLBFSFreeSurface::Impl {
+  lbfs::DomainSpec domain;
+  lbfs::FluidParams params;
+  std::unique_ptr<lbfs::Fluid> fluid;
+  std::unique_ptr<lbfs::FreeSurfaceStepper> stepper;
+};
+
+/* ---------------------------------------------------------------------- */
+
+FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), impl_(new Impl)
+{
+  if (domain->dimension != 3) error->all(FLERR, "Fix lb/freesurface requires a 3d simulation");
+  if (domain->triclinic)
+    error->all(FLERR, "Fix lb/freesurface requires an orthogonal (non-triclinic) box");
+
+  for (int d = 0; d < 3; ++d)
+    for (int side = 0; side < 2; ++side)
+      face_type_[2 * d + side] = domain->periodicity[d] ? kFacePeriodic : kFaceNoSlip;
+
+  auto need = [&](int iarg, int n, const char *kw, const char *what) {
+    if (iarg + n >= narg)
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} needs {}", kw, what);
+  };
+  auto positive = [&](const char *kw, const char *s, const char *what) {
+    const double v = utils::numeric(FLERR, s, false, lmp);
+    if (!(v > 0.0) || !std::isfinite(v))
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} must be {}, got {}", kw, what, s);
+    return v;
+  };
+
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (kw == "dx") {
+      need(iarg, 1, "dx", "a lattice spacing (length units, > 0)");
+      dx_ = positive("dx", arg[iarg + 1], "a positive length");
+      iarg += 2;
+    } else if (kw == "nu") {
+      need(iarg, 1, "nu", "a kinematic viscosity (length^2/time, > 0)");
+      nu_ = positive("nu", arg[iarg + 1], "a positive kinematic viscosity (length^2/time)");
+      nu_given_ = true;
+      iarg += 2;
+    } else if (kw == "tau") {
+      need(iarg, 1, "tau", "a relaxation time (lattice units, > 0.5)");
+      tau_in_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(tau_in_ > 0.5))
+        error->all(FLERR, "Illegal fix lb/freesurface command: tau must be > 0.5, got {}",
+                   arg[iarg + 1]);
+      tau_given_ = true;
+      iarg += 2;
+    } else if (kw == "density") {
+      need(iarg, 1, "density", "the fluid density (mass/length^3, > 0)");
+      rho_f_ = positive("density", arg[iarg + 1], "a positive density (mass/length^3)");
+      iarg += 2;
+    } else if (kw == "atmosphere") {
+      need(iarg, 1, "atmosphere", "the atmosphere density (lattice units, > 0)");
+      rho_gas_ = positive("atmosphere", arg[iarg + 1], "a positive density in lattice units");
+      iarg += 2;
+    } else if (kw == "gravity") {
+      need(iarg, 3, "gravity", "three components gx gy gz (length/time^2)");
+      for (int d = 0; d < 3; ++d) {
+        gravity_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+        if (!std::isfinite(gravity_[d]))
+          error->all(FLERR, "Illegal fix lb/freesurface command: gravity components must be "
+                            "finite numbers");
+      }
+      iarg += 4;
+    } else if (kw == "fill_height") {
+      need(iarg, 1, "fill_height", "a z coordinate (length units) of the initial surface");
+      fill_height_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      fill_mode_ = 1;
+      iarg += 2;
+    } else if (kw == "region") {
+      need(iarg, 1, "region", "the ID of a region holding the initial liquid");
+      region_id_ = arg[iarg + 1];
+      if (domain->find_region(region_id_) < 0)
+        error->all(FLERR, "Illegal fix lb/freesurface command: region {} does not exist",
+                   region_id_);
+      fill_mode_ = 2;
+      iarg += 2;
+    } else if (kw == "walls") {
+      parse_walls(narg, arg, iarg);
+    } else if (kw == "coupled_group" || kw == "bounceback_group") {
+      need(iarg, 1, kw.c_str(), "a group ID (or none)");
+      const std::string gname = arg[iarg + 1];
+      int bit = 0;
+      if (gname != "none") {
+        const int igroup = group->find(gname);
+        if (igroup < 0)
+          error->all(FLERR, "Illegal fix lb/freesurface command: {} {} is not a group", kw,
+                     gname);
+        bit = group->bitmask[igroup];
+      }
+      if (kw == "coupled_group") {
+        coupled_group_ = gname == "none" ? "" : gname;
+        coupled_bit_ = bit;
+      } else {
+        bb_group_ = gname == "none" ? "" : gname;
+        bb_bit_ = bit;
+      }
+      iarg += 2;
+    } else if (kw == "collision") {
+      need(iarg, 1, "collision", "bgk or trt");
+      const std::string m = arg[iarg + 1];
+      if (m == "bgk")
+        collision_ = 0;
+      else if (m == "trt")
+        collision_ = 1;
+      else
+        error->all(FLERR, "Illegal fix lb/freesurface command: collision {} (allowed: bgk, trt)",
+                   m);
+      iarg += 2;
+    } else if (kw == "vtk") {
+      need(iarg, 2, "vtk", "N (steps, >= 0) and a file prefix");
+      vtk_every_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (vtk_every_ < 0)
+        error->all(FLERR, "Illegal fix lb/freesurface command: vtk N must be >= 0, got {}",
+                   arg[iarg + 1]);
+      vtk_prefix_ = arg[iarg + 2];
+      iarg += 3;
+    } else if (kw == "substeps") {
+      need(iarg, 1, "substeps", "the number of LB steps per MD step (integer >= 1)");
+      substeps_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (substeps_ < 1)
+        error->all(FLERR, "Illegal fix lb/freesurface command: substeps must be >= 1, got {}",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else if (kw == "max_speed") {
+      need(iarg, 1, "max_speed", "a lattice speed in (0, 0.25]");
+      max_speed_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(max_speed_ > 0.0 && max_speed_ <= 0.25))
+        error->all(FLERR, "Illegal fix lb/freesurface command: max_speed must lie in "
+                          "(0, 0.25], got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      error->all(FLERR,
+                 "Illegal fix lb/freesurface command: unknown keyword {} (allowed: dx nu tau "
+                 "density atmosphere gravity fill_height region walls coupled_group "
+                 "bounceback_group collision vtk substeps max_speed)", kw);
+    }
+  }
+
+  if (dx_ <= 0.0) error->all(FLERR, "Illegal fix lb/freesurface command: dx is required");
+  if (nu_given_ == tau_given_)
+    error->all(FLERR, "Illegal fix lb/freesurface command: give exactly one of nu or tau");
+  if (rho_f_ <= 0.0)
+    error->all(FLERR, "Illegal fix lb/freesurface command: density is required");
+  if (!coupled_group_.empty() && coupled_group_ == bb_group_)
+    error->all(FLERR, "Illegal fix lb/freesurface command: coupled_group and bounceback_group "
+                      "must differ");
+
+  // LAMMPS boundaries: p must pair with periodic, f with a wall; s/m move the box faces.
+  for (int d = 0; d < 3; ++d)
+    for (int side = 0; side < 2; ++side) {
+      const int b = domain->boundary[d][side];
+      if (b >= 2)
+        error->all(FLERR, "Fix lb/freesurface requires fixed (f) or periodic (p) boundaries, "
+                          "{} is shrink-wrapped", kFaceNames[2 * d + side]);
+    }
+
+  // Outputs, per-atom array, restart.
+  vector_flag = 1;
+  size_vector = kNumOutputs;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 6;
+  peratom_freq = 1;
+  restart_global = 1;
+  restart_peratom = 1;
+  comm_reverse = 6;
+  nevery = 1;
+  zero_outputs();
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nmax; ++i)
+    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+
+  compute_units();
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixLBFSFreeSurface::~FixLBFSFreeSurface()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(hforce_);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixLBFSFreeSurface::setmask()
+{
+  return POST_FORCE | END_OF_STEP;
+}
+
+/* ----------------------------------------------------------------------
+   walls FACE TYPE [FACE TYPE ...]; FACE = x y z (both faces) or xlo ... zhi
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::parse_walls(int narg, char **arg, int &iarg)
+{
+  ++iarg;
+  int npairs = 0;
+  while (iarg + 1 < narg) {
+    const std::string face = arg[iarg];
+    int lo = -1, hi = -1;
+    if (face == "x" || face == "y" || face == "z") {
+      lo = 2 * (face[0] - 'x');
+      hi = lo + 1;
+    } else {
+      for (int f = 0; f < 6; ++f)
+        if (face == kFaceNames[f]) lo = hi = f;
+    }
+    if (lo < 0) break;    // next keyword
+    const std::string type = arg[iarg + 1];
+    int t = -1;
+    for (int k = 0; k < 3; ++k)
+      if (type == kFaceTypeNames[k]) t = k;
+    if (t < 0)
+      error->all(FLERR, "Illegal fix lb/freesurface command: walls {} {} (allowed types: "
+                        "noslip, freeslip, periodic)", face, type);
+    for (int f = lo; f <= hi; ++f) {
+      const int d = f / 2;
+      if (domain->periodicity[d] && t != kFacePeriodic)
+        error->all(FLERR, "Illegal fix lb/freesurface command: walls {} {}: the LAMMPS box is "
+                          "periodic in {} (use periodic or change the boundary command)",
+                   face, type, "xyz"[d]);
+      if (!domain->periodicity[d] && t == kFacePeriodic)
+        error->all(FLERR, "Illegal fix lb/freesurface command: walls {} periodic: the LAMMPS "
+                          "box is not periodic in {} (allowed: noslip, freeslip)", face, "xyz"[d]);
+      face_type_[f] = t;
+    }
+    iarg += 2;
+    ++npairs;
+  }
+  if (npairs == 0)
+    error->all(FLERR, "Illegal fix lb/freesurface command: walls needs FACE TYPE pairs "
+                      "(FACE: x y z xlo xhi ylo yhi zlo zhi; TYPE: noslip freeslip periodic)");
+}
+
+/* ----------------------------------------------------------------------
+   units: LAMMPS in, lattice inside. Lattice density 1 is rho_f, lattice spacing dx,
+   lattice step dt_lb = dt / substeps.
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::compute_units()
+{
+  dt_lb_ = update->dt / substeps_;
+  if (nu_given_) {
+    nu_lat_ = nu_ * dt_lb_ / (dx_ * dx_);
+    tau_ = 0.5 + 3.0 * nu_lat_;
+  } else {
+    tau_ = tau_in_;
+    nu_lat_ = (tau_ - 0.5) / 3.0;
+    nu_ = nu_lat_ * dx_ * dx_ / dt_lb_;
+  }
+  for (int d = 0; d < 3; ++d) g_lat_[d] = gravity_[d] * dt_lb_ * dt_lb_ / dx_;
+  u_scale_ = dx_ / dt_lb_;
+  m_scale_ = rho_f_ * dx_ * dx_ * dx_;
+  f_scale_ = m_scale_ * dx_ / (dt_lb_ * dt_lb_);
+  mu_ = rho_f_ * nu_;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::init()
+{
+  if (domain->box_change)
+    error->all(FLERR, "Fix lb/freesurface does not support a changing box (fix deform, "
+                      "fix box/relax, shrink-wrapping) or changing sub-domains (fix balance)");
+  if (comm->layout == Comm::LAYOUT_TILED)
+    error->all(FLERR, "Fix lb/freesurface requires a brick processor grid (comm_style brick, "
+                      "no balance rcb)");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix lb/freesurface does not support run_style respa");
+
+  const double tau_before = tau_;
+  compute_units();
+  if (built_ && tau_ != tau_before)
+    error->all(FLERR, "Fix lb/freesurface: the time step changed after the lattice was built "
+                      "(tau {} -> {}); keep timestep fixed or use tau", tau_before, tau_);
+  if (!(tau_ > 0.5))
+    error->all(FLERR, "Fix lb/freesurface: tau = {} must be > 0.5 (lattice nu = {})", tau_,
+               nu_lat_);
+  if (tau_ < 0.51)
+    error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} is close to 0.5; BGK/TRT become "
+                          "unstable (increase nu, dx or substeps)", tau_);
+  if (tau_ > 2.0)
+    error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} > 2 loses accuracy at walls "
+                          "(decrease nu or increase substeps... or dx)", tau_);
+  const double glat = std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] +
+                                g_lat_[2] * g_lat_[2]);
+  if (glat > 0.01)
+    error->all(FLERR, "Fix lb/freesurface: lattice gravity {} > 0.01 (decrease the time step "
+                      "or increase substeps)", glat);
+
+  if (fill_mode_ == 2 && domain->find_region(region_id_) < 0)
+    error->all(FLERR, "Fix lb/freesurface: region {} does not exist any more", region_id_);
+  for (const std::string *g : {&coupled_group_, &bb_group_})
+    if (!g->empty() && group->find(*g) < 0)
+      error->all(FLERR, "Fix lb/freesurface: group {} does not exist any more", *g);
+  if (!coupled_group_.empty() || !bb_group_.empty()) {
+    if (!atom->sphere_flag)
+      error->all(FLERR, "Fix lb/freesurface: coupled_group/bounceback_group need atom_style "
+                        "sphere (radius, omega, torque)");
+    error->all(FLERR, "Fix lb/freesurface: coupled_group/bounceback_group are not available "
+                      "yet: lbm_core's particle coupling has not landed in this build");
+  }
+}
+
+/* ----------------------------------------------------------------------
+   global box -> cells; my sub-domain -> offset and extent (error if not on lattice planes)
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::map_lattice(int offset[3], int extent[3])
+{
+  const double tol = 1e-6;
+  for (int d = 0; d < 3; ++d) {
+    const double n = domain->prd[d] / dx_;
+    nglobal_[d] = static_cast<int>(std::lround(n));
+    if (nglobal_[d] < 1 || std::fabs(n - nglobal_[d]) > tol * std::max(1.0, n))
+      error->all(FLERR, "Fix lb/freesurface: the box length in {} ({}) is not a multiple of "
+                        "dx ({}): {} cells", "xyz"[d], domain->prd[d], dx_, n);
+  }
+  int bad = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double lo = (domain->sublo[d] - domain->boxlo[d]) / dx_;
+    const double hi = (domain->subhi[d] - domain->boxlo[d]) / dx_;
+    const long ilo = std::lround(lo), ihi = std::lround(hi);
+    if (std::fabs(lo - ilo) > tol * std::max(1.0, lo) ||
+        std::fabs(hi - ihi) > tol * std::max(1.0, hi) || ihi <= ilo)
+      bad = 1;
+    offset[d] = static_cast<int>(ilo);
+    extent[d] = static_cast<int>(ihi - ilo);
+  }
+  int any = 0;
+  MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any)
+    error->all(FLERR, "Fix lb/freesurface: the LAMMPS sub-domains do not lie on lattice planes "
+                      "({} x {} x {} cells on a {} x {} x {} processor grid); choose the box, "
+                      "dx and the processors command so that every sub-domain holds a whole "
+                      "number of cells (and do not use balance)",
+               nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
+               comm->procgrid[2]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::build_lattice()
+{
+  int offset[3], extent[3];
+  map_lattice(offset, extent);
+  for (int d = 0; d < 3; ++d) {
+    my_offset_[d] = offset[d];
+    my_extent_[d] = extent[d];
+  }
+
+  Impl &m = *impl_;
+  m.domain.size = {nglobal_[0], nglobal_[1], nglobal_[2]};
+  for (int f = 0; f < 6; ++f)
+    m.domain.faces[f] = face_type_[f] == kFacePeriodic
+        ? lbfs::FaceType::kPeriodic
+        : (face_type_[f] == kFaceNoSlip ? lbfs::FaceType::kNoSlip : lbfs::FaceType::kFreeSlip);
+  m.params.tau = tau_;
+  m.params.collision = collision_ == 0 ? lbfs::Collision::kBgk : lbfs::Collision::kTrt;
+  m.params.gravity = {g_lat_[0], g_lat_[1], g_lat_[2]};
+  m.params.rho0 = 1.0;
+  m.params.rho_gas = rho_gas_;
+
+  int neighbours[3][2];
+  bool at_edge[3][2];
+  for (int d = 0; d < 3; ++d) {
+    neighbours[d][0] = comm->procneigh[d][0];
+    neighbours[d][1] = comm->procneigh[d][1];
+    at_edge[d][0] = offset[d] == 0;
+    at_edge[d][1] = offset[d] + extent[d] == nglobal_[d];
+  }
+  try {
+    auto halo = std::make_unique<lbfs::LammpsGridHaloExchange>(
+        m.domain, lbfs::Int3{offset[0], offset[1], offset[2]},
+        lbfs::Int3{extent[0], extent[1], extent[2]}, world, neighbours, at_edge);
+    m.fluid = std::make_unique<lbfs::Fluid>(m.domain, m.params, std::move(halo));
+  } catch (lbfs::Error &e) {
+    error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+  }
+
+  if (!restart_state_.empty()) {
+    restore_state();
+  } else {
+    // Initial liquid at rest with the hydrostatic density of F = rho0 g:
+    // rho = rho_gas + 3 rho0 g.(x_surface - x) along gravity (exactly linear, fluid.md).
+    const double h = dx_;
+    const double *blo = domain->boxlo;
+    Region *region = nullptr;
+    if (fill_mode_ == 2) {
+      region = domain->regions[domain->find_region(region_id_)];
+      region->prematch();
+    }
+    const double top = fill_mode_ == 1 ? (fill_height_ - blo[2]) / h : 0.0;
+    const double rg = rho_gas_;
+    const double gz = g_lat_[2];
+    const int nz = nglobal_[2];
+    auto init = [&](lbfs::Int3 g) {
+      lbfs::CellInit ci;
+      const double zc = g.z + 0.5;
+      if (fill_mode_ == 0) {
+        ci.type = lbfs::kLiquid;
+        ci.rho = rg - 3.0 * gz * (nz - zc);
+      } else if (fill_mode_ == 1) {
+        ci.rho = rg - 3.0 * gz * (top - zc);
+        if (g.z + 1 <= top) {
+          ci.type = lbfs::kLiquid;
+        } else if (g.z < top) {
+          ci.type = lbfs::kInterface;
+          ci.fill = top - g.z;
+        } else {
+          ci.type = lbfs::kGas;
+        }
+      } else {
+        const double x = blo[0] + (g.x + 0.5) * h, y = blo[1] + (g.y + 0.5) * h,
+                     z = blo[2] + (g.z + 0.5) * h;
+        ci.type = region->match(x, y, z) ? lbfs::kLiquid : lbfs::kGas;
+        ci.rho = rg;
+      }
+      if (!(ci.rho > 0.0)) ci.rho = rg;
+      return ci;
+    };
+    try {
+      m.fluid->initialize(init);
+    } catch (lbfs::Error &e) {
+      error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+    }
+  }
+  try {
+    m.stepper = std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid);
+  } catch (lbfs::Error &e) {
+    error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+  }
+  built_ = true;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::setup(int /*vflag*/)
+{
+  if (!built_) {
+    build_lattice();
+  } else {
+    int offset[3], extent[3];
+    map_lattice(offset, extent);
+    int changed = 0, any = 0;
+    for (int d = 0; d < 3; ++d)
+      changed |= offset[d] != my_offset_[d] || extent[d] != my_extent_[d];
+    MPI_Allreduce(&changed, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any)
+      error->all(FLERR, "Fix lb/freesurface: the LAMMPS sub-domains changed since the lattice "
+                        "was built (balance or processors?); the lattice cannot follow");
+  }
+
+  if (!units_printed_ && comm->me == 0) {
+    const double body = max_body_speed() / u_scale_;
+    utils::logmesg(lmp,
+                   "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
+                   "  dx = {:.6g}, dt_LB = {:.6g} ({} substep(s) per MD step), density = {:.6g}\n"
+                   "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
+                   "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
+                   "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n",
+                   id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0],
+                   comm->procgrid[1], comm->procgrid[2], dx_, dt_lb_, substeps_, rho_f_,
+                   nu_lat_, tau_, collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1],
+                   g_lat_[2], mu_, rho_gas_, body, body * std::sqrt(3.0));
+  }
+  units_printed_ = true;
+  check_body_speed(max_body_speed() / u_scale_, true);
+
+  // Diagnostics of the current state (a continued run shows the last step's values).
+  if (lb_steps_ == 0) {
+    outputs_[kOutMass] = impl_->fluid->total_mass() * m_scale_;
+    long long nif = 0;
+    for (const lbfs::Block &b : impl_->fluid->blocks()) {
+      const lbfs::Int3 e = b.extent();
+      for (int z = 0; z < e.z; ++z)
+        for (int y = 0; y < e.y; ++y)
+          for (int x = 0; x < e.x; ++x) nif += b.type(b.index(x, y, z)) == lbfs::kInterface;
+    }
+    outputs_[kOutInterface] = static_cast<double>(impl_->fluid->halo().sum(nif));
+  }
+
+  // Hydrodynamic forces of the last step act again in the first half-kick of this run, as
+  // they would have in an uninterrupted run.
+  double **f = atom->f;
+  double **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i) {
+    for (int k = 0; k < 3; ++k) f[i][k] += hforce_[i][k];
+    if (torque)
+      for (int k = 0; k < 3; ++k) torque[i][k] += hforce_[i][3 + k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   post_force: x(t+dt) and v(t+dt/2) are current; advance the fluid by one MD step
+   (substeps LB steps) and add the hydrodynamic forces to f/torque.
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::post_force(int /*vflag*/)
+{
+  const double body = max_body_speed() / u_scale_;
+  check_body_speed(body, false);
+  advance_fluid();
+  outputs_[kOutBodySpeed] = body;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::advance_fluid()
+{
+  Impl &m = *impl_;
+  double wall[18] = {0.0};
+  double umax = 0.0;
+  for (int s = 0; s < substeps_; ++s) {
+    try {
+      m.stepper->step();
+    } catch (lbfs::UnstableError &e) {
+      error->one(FLERR, "Fix lb/freesurface: the fluid became unstable at LB step {} "
+                        "(MD step {}): {}", lb_steps_ + 1, update->ntimestep, e.what());
+    } catch (lbfs::Error &e) {
+      error->one(FLERR, "Fix lb/freesurface: {}", e.what());
+    }
+    ++lb_steps_;
+    const lbfs::StepStats &st = m.stepper->stats();
+    for (int f = 0; f < 6; ++f)
+      for (int k = 0; k < 3; ++k) wall[3 * f + k] += st.wall_force[f][k];
+    umax = std::max(umax, st.max_velocity);
+  }
+  const lbfs::StepStats &st = m.stepper->stats();
+  // Wall forces: mean over the substeps of this MD step, in LAMMPS force units.
+  for (int k = 0; k < 18; ++k) outputs_[kOutWallForce + k] = wall[k] / substeps_ * f_scale_;
+  outputs_[kOutMass] = st.mass * m_scale_;
+  outputs_[kOutInterface] = static_cast<double>(st.n_interface);
+  outputs_[kOutMaxSpeed] = umax;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixLBFSFreeSurface::max_body_speed()
+{
+  const int mask_any = coupled_bit_ | bb_bit_;
+  double vmax2 = 0.0;
+  if (mask_any) {
+    double **v = atom->v;
+    const int *mask = atom->mask;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (mask[i] & mask_any)
+        vmax2 = std::max(vmax2, v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+  }
+  double all = 0.0;
+  MPI_Allreduce(&vmax2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  return std::sqrt(all);
+}
+
+void FixLBFSFreeSurface::check_body_speed(double u, bool at_setup)
+{
+  if (u > 0.25)
+    error->all(FLERR, "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} (Mach "
+                      "{:.3g}) > 0.25 at step {}; reduce the time step or increase dx/substeps",
+               u, u * std::sqrt(3.0), update->ntimestep);
+  if (u > max_speed_ && (!speed_warned_ || at_setup)) {
+    if (comm->me == 0)
+      error->warning(FLERR, "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} "
+                            "(Mach {:.3g}) > {} at step {}: compressibility errors grow",
+                     u, u * std::sqrt(3.0), max_speed_, update->ntimestep);
+    speed_warned_ = true;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::end_of_step()
+{
+  if (vtk_every_ > 0 && update->ntimestep % vtk_every_ == 0) write_vtk();
+}
+
+void FixLBFSFreeSurface::write_vtk()
+{
+  // Filled in once lbm_core's VTK writer lands.
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::zero_outputs()
+{
+  for (double &o : outputs_) o = 0.0;
+}
+
+double FixLBFSFreeSurface::compute_vector(int n)
+{
+  if (n < 0 || n >= kNumOutputs) return 0.0;
+  return outputs_[n];
+}
+
+void *FixLBFSFreeSurface::extract(const char *name, int &dim)
+{
+  dim = 0;
+  compute_units();
+  if (strcmp(name, "viscosity") == 0) return &mu_;
+  if (strcmp(name, "density") == 0) return &rho_f_;
+  if (strcmp(name, "dx") == 0) return &dx_;
+  return nullptr;
+}
+
+/* ----------------------------------------------------------------------
+   restart: the full fluid state gathered to rank 0 in global cell order (x fastest), so a
+   restart file is independent of the number of ranks that wrote or reads it.
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::write_restart(FILE *fp)
+{
+  if (!built_) {    // no fluid yet: write a header-only record
+    if (comm->me == 0) {
+      double hdr[kHeader] = {kRestartMagic, kRestartVersion, 0, 0, 0, 0, 0, 0, 0, 0};
+      int size = kHeader * sizeof(double);
+      fwrite(&size, sizeof(int), 1, fp);
+      fwrite(hdr, sizeof(double), kHeader, fp);
+    }
+    return;
+  }
+  lbfs::Fluid &fl = *impl_->fluid;
+  const lbfs::Block &b = fl.blocks()[0];
+  const lbfs::Int3 e = b.extent();
+  const std::size_t nc = b.ncells();
+  const long long nmine = static_cast<long long>(e.x) * e.y * e.z;
+  std::vector<double> mine(static_cast<std::size_t>(nmine) * kCellRecord);
+  std::size_t k = 0;
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const std::size_t c = b.index(x, y, z);
+        for (int i = 0; i < lbfs::d3q19::kQ; ++i) mine[k++] = b.f(i, c);
+        mine[k++] = b.flags[c];
+        mine[k++] = b.fill[c];
+        mine[k++] = b.mass[c];
+        for (int q = 0; q < 4; ++q) mine[k++] = b.macro[q * nc + c];
+        for (int q = 0; q < 4; ++q) mine[k++] = b.excess[q * nc + c];
+      }
+  const double pool = fl.halo().sum(fl.excess_pool());
+  const auto boxes = fl.halo().all_boxes();
+  const long long ntotal = static_cast<long long>(nglobal_[0]) * nglobal_[1] * nglobal_[2];
+  const long long ndoubles = kHeader + ntotal * kCellRecord;
+  if (ndoubles * 8 > 2000000000LL)
+    error->all(FLERR, "Fix lb/freesurface: the fluid state ({} cells) is too large for a LAMMPS "
+                      "restart record (2 GB)", ntotal);
+
+  const int nprocs = comm->nprocs;
+  std::vector<int> counts(nprocs), displs(nprocs);
+  for (int p = 0; p < nprocs; ++p) {
+    counts[p] = static_cast<int>(boxes[p][1].volume() * kCellRecord);
+    displs[p] = p == 0 ? 0 : displs[p - 1] + counts[p - 1];
+  }
+  std::vector<double> gathered;
+  if (comm->me == 0) gathered.resize(static_cast<std::size_t>(ntotal) * kCellRecord);
+  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, gathered.data(),
+              counts.data(), displs.data(), MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+
+  std::vector<double> out(static_cast<std::size_t>(ndoubles));
+  out[0] = kRestartMagic;
+  out[1] = kRestartVersion;
+  out[2] = nglobal_[0];
+  out[3] = nglobal_[1];
+  out[4] = nglobal_[2];
+  out[5] = kCellRecord;
+  out[6] = pool;
+  out[7] = static_cast<double>(lb_steps_);
+  out[8] = tau_;
+  out[9] = 0.0;
+  for (int p = 0; p < nprocs; ++p) {
+    const lbfs::Int3 o = boxes[p][0], ex = boxes[p][1];
+    const double *src = gathered.data() + displs[p];
+    for (int z = 0; z < ex.z; ++z)
+      for (int y = 0; y < ex.y; ++y)
+        for (int x = 0; x < ex.x; ++x) {
+          const long long gidx =
+              (o.x + x) + static_cast<long long>(nglobal_[0]) *
+                              ((o.y + y) + static_cast<long long>(nglobal_[1]) * (o.z + z));
+          std::memcpy(&out[kHeader + gidx * kCellRecord], src, kCellRecord * sizeof(double));
+          src += kCellRecord;
+        }
+  }
+  const int size = static_cast<int>(ndoubles * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(out.data(), sizeof(double), out.size(), fp);
+}
+
+void FixLBFSFreeSurface::restart(char *buf)
+{
+  const double *d = reinterpret_cast<const double *>(buf);
+  if (d[0] != kRestartMagic || d[1] != kRestartVersion)
+    error->all(FLERR, "Fix lb/freesurface: the restart record is not an lb/freesurface state "
+                      "of version {}", kRestartVersion);
+  const long long n = static_cast<long long>(d[2]) * static_cast<long long>(d[3]) *
+                      static_cast<long long>(d[4]);
+  if (n == 0) return;    // written before the first run: nothing to restore
+  if (static_cast<int>(d[5]) != kCellRecord)
+    error->all(FLERR, "Fix lb/freesurface: restart record has {} values per cell, expected {}",
+               d[5], kCellRecord);
+  restart_state_.assign(d, d + kHeader + n * kCellRecord);
+}
+
+void FixLBFSFreeSurface::restore_state()
+{
+  const double *d = restart_state_.data();
+  for (int a = 0; a < 3; ++a)
+    if (static_cast<int>(d[2 + a]) != nglobal_[a])
+      error->all(FLERR, "Fix lb/freesurface: the restart file holds a {} x {} x {} lattice, "
+                        "this box and dx give {} x {} x {}", d[2], d[3], d[4], nglobal_[0],
+                 nglobal_[1], nglobal_[2]);
+  if (std::fabs(d[8] - tau_) > 1e-12 * tau_ && comm->me == 0)
+    error->warning(FLERR, "Fix lb/freesurface: tau changed from {} (restart file) to {}", d[8],
+                   tau_);
+  lbfs::Fluid &fl = *impl_->fluid;
+  lbfs::Block &b = fl.blocks()[0];
+  const lbfs::Int3 e = b.extent(), o = b.offset();
+  const std::size_t nc = b.ncells();
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const long long gidx =
+            (o.x + x) + static_cast<long long>(nglobal_[0]) *
+                            ((o.y + y) + static_cast<long long>(nglobal_[1]) * (o.z + z));
+        const double *r = d + kHeader + gidx * kCellRecord;
+        const std::size_t c = b.index(x, y, z);
+        for (int i = 0; i < lbfs::d3q19::kQ; ++i) b.f(i, c) = *r++;
+        b.flags[c] = static_cast<std::uint16_t>(*r++);
+        b.fill[c] = *r++;
+        b.mass[c] = *r++;
+        for (int q = 0; q < 4; ++q) b.macro[q * nc + c] = *r++;
+        for (int q = 0; q < 4; ++q) b.excess[q * nc + c] = *r++;
+      }
+  fl.pool_ref() = comm->me == 0 ? d[6] : 0.0;
+  lb_steps_ = static_cast<long long>(d[7]);
+  for (lbfs::Field f : {lbfs::Field::kFlags, lbfs::Field::kPdf, lbfs::Field::kFill,
+                        lbfs::Field::kMass, lbfs::Field::kMacro, lbfs::Field::kExcess})
+    fl.halo().exchange(f);
+  restart_state_.clear();
+  restart_state_.shrink_to_fit();
+}
+
+/* ----------------------------------------------------------------------
+   per-atom hydrodynamic force and torque: stored with the atoms (exchange, restart) so that
+   a continued run applies the last step's forces in its first half-kick
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::grow_arrays(int nmax)
+{
+  memory->grow(hforce_, nmax, 6, "lb/freesurface:hforce");
+  for (int i = nmax_; i < nmax; ++i)
+    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+  nmax_ = nmax;
+  array_atom = hforce_;
+}
+
+void FixLBFSFreeSurface::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < 6; ++k) hforce_[j][k] = hforce_[i][k];
+}
+
+int FixLBFSFreeSurface::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < 6; ++k) buf[k] = hforce_[i][k];
+  return 6;
+}
+
+int FixLBFSFreeSurface::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = buf[k];
+  return 6;
+}
+
+int FixLBFSFreeSurface::pack_restart(int i, double *buf)
+{
+  buf[0] = 7;    // LAMMPS convention: first value = count including itself
+  for (int k = 0; k < 6; ++k) buf[1 + k] = hforce_[i][k];
+  return 7;
+}
+
+void FixLBFSFreeSurface::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
+  ++m;
+  for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = extra[nlocal][m++];
+}
+
+int FixLBFSFreeSurface::size_restart(int /*nlocal*/)
+{
+  return 7;
+}
+
+int FixLBFSFreeSurface::maxsize_restart()
+{
+  return 7;
+}
+
+int FixLBFSFreeSurface::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i)
+    for (int k = 0; k < 6; ++k) buf[m++] = hforce_[i][k];
+  return m;
+}
+
+void FixLBFSFreeSurface::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 6; ++k) hforce_[list[i]][k] += buf[m++];
+}
+
+double FixLBFSFreeSurface::memory_usage()
+{
+  double bytes = 6.0 * sizeof(double) * nmax_;
+  if (impl_ && impl_->fluid)
+    for (const lbfs::Block &b : impl_->fluid->blocks())
+      bytes += static_cast<double>(b.ncells()) * (2 * 19 + 1 + 1 + 4 + 4) * sizeof(double);
+  return bytes;
+}

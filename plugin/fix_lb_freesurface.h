@@ -1,0 +1,111 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LBFS: fix lb/freesurface — a free-surface lattice Boltzmann fluid (lbm_core) inside LAMMPS,
+   on LAMMPS's processor grid, coupled to DEM spheres. See docs/fix_lb_freesurface.md.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(lb/freesurface,FixLBFSFreeSurface);
+// clang-format on
+#else
+
+#ifndef LBFS_FIX_LB_FREESURFACE_H
+#define LBFS_FIX_LB_FREESURFACE_H
+
+#include "fix.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixLBFSFreeSurface : public Fix {
+ public:
+  FixLBFSFreeSurface(class LAMMPS *, int, char **);
+  ~FixLBFSFreeSurface() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+  void *extract(const char *, int &) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+  // Number of entries of the global output vector (documented in docs/fix_lb_freesurface.md).
+  static constexpr int kNumOutputs = 28;
+
+ private:
+  struct Impl;    // lbm_core objects (no lbm_core types in this header)
+  std::unique_ptr<Impl> impl_;
+
+  // ---- parameters as given (LAMMPS units unless noted) ----
+  double dx_ = 0.0;
+  double nu_ = 0.0;           // kinematic viscosity, if given
+  double tau_in_ = 0.0;       // relaxation time, if given
+  bool nu_given_ = false, tau_given_ = false;
+  double rho_f_ = 0.0;        // fluid density (mass / length^3)
+  double rho_gas_ = 1.0;      // atmosphere density, lattice units
+  double gravity_[3] = {0.0, 0.0, 0.0};
+  int fill_mode_ = 0;         // 0: whole box liquid, 1: fill_height, 2: region
+  double fill_height_ = 0.0;
+  std::string region_id_;
+  int face_type_[6];          // 0 periodic, 1 noslip, 2 freeslip (order xlo xhi ylo yhi zlo zhi)
+  std::string coupled_group_, bb_group_;
+  int coupled_bit_ = 0, bb_bit_ = 0;
+  int collision_ = 1;         // 0 bgk, 1 trt
+  int vtk_every_ = 0;
+  std::string vtk_prefix_;
+  int substeps_ = 1;
+  double max_speed_ = 0.1;    // lattice speed above which a body triggers a warning
+
+  // ---- derived units (set by compute_units()) ----
+  double dt_lb_ = 0.0, nu_lat_ = 0.0, tau_ = 0.0, g_lat_[3] = {0, 0, 0};
+  double u_scale_ = 1.0;      // LAMMPS velocity of lattice velocity 1 (dx/dt_lb)
+  double f_scale_ = 1.0;      // LAMMPS force of lattice force 1 (rho_f dx^4 / dt_lb^2)
+  double m_scale_ = 1.0;      // LAMMPS mass of lattice mass 1 (rho_f dx^3)
+  double mu_ = 0.0;           // dynamic viscosity rho_f nu, exposed through extract()
+  void compute_units();
+
+  // ---- state ----
+  int nglobal_[3] = {0, 0, 0};
+  int my_offset_[3] = {0, 0, 0}, my_extent_[3] = {0, 0, 0};
+  bool built_ = false;
+  bool units_printed_ = false;
+  bool speed_warned_ = false;
+  long long lb_steps_ = 0;
+  double outputs_[kNumOutputs];
+  double **hforce_ = nullptr;    // per-atom hydrodynamic force (3) and torque (3)
+  int nmax_ = 0;
+  std::vector<double> restart_state_;
+
+  void parse_walls(int narg, char **arg, int &iarg);
+  void map_lattice(int offset[3], int extent[3]);
+  void build_lattice();
+  void restore_state();
+  void advance_fluid();
+  double max_body_speed();
+  void check_body_speed(double speed_lattice, bool at_setup);
+  void write_vtk();
+  void zero_outputs();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
