@@ -92,7 +92,9 @@ PairLBFSGranularSuspension::PairLBFSGranularSuspension(LAMMPS *lmp) : Pair(lmp)
   svector = new double[single_extra];
 
   // placeholder for the history fix, so that its place in the fix list follows the input
-  history_id = "NEIGH_HISTORY_LBFS_SUSP" + std::to_string(instance_me);
+  // a fixed ID, so that a restart file finds the history again (whatever the number of pair
+  // styles created before); hence at most one instance of this style (no hybrid twice)
+  history_id = "NEIGH_HISTORY_LBFS_SUSP";
   fix_history = nullptr;
   fix_dummy = (FixDummy *) modify->add_fix(history_id + "_DUMMY all DUMMY");
 }

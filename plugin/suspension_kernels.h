@@ -166,6 +166,11 @@ inline TangentialResult tangential_force(const TangentialParams &p, double *xi, 
 {
   TangentialResult out;
   if (!p.enabled) return out;
+  double none[3] = {0.0, 0.0, 0.0};    // no history given: a fresh contact
+  if (!xi) {
+    xi = none;
+    update = false;
+  }
   Vec3 s{xi[0], xi[1], xi[2]};
   if (update) s = tangential_part(s, n) + dt * vt;
   Vec3 f = -(p.kt * s) - p.gammat * vt;
@@ -442,7 +447,7 @@ inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double 
 
   if (m.rolling.enabled) {
     const Vec3 tr1 =
-        rolling_torque(m.rolling, history + 3, n, in.w1, in.w2, a_eff, fn_abs, dt, update);
+        rolling_torque(m.rolling, history ? history + 3 : nullptr, n, in.w1, in.w2, a_eff, fn_abs, dt, update);
     out.t1 = out.t1 + tr1;
     out.t2 = out.t2 - tr1;
   }
@@ -487,7 +492,7 @@ inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const V
   out.f1 = out.f1 + tr.force;
   out.t1 = out.t1 + in.a1 * cross(tr.force, n);
   if (m.rolling.enabled)
-    out.t1 = out.t1 + rolling_torque(m.rolling, history + 3, n, in.w1, zero, in.a1, fn_abs, dt,
+    out.t1 = out.t1 + rolling_torque(m.rolling, history ? history + 3 : nullptr, n, in.w1, zero, in.a1, fn_abs, dt,
                                      update);
   return out;
 }

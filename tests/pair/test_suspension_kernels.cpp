@@ -298,6 +298,12 @@ TEST(SuspensionContact, HistoryResetWhenContactOpens)
   double hist[PairModel::kHistory] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
   const PairOutput o = evaluate_pair(m, in, 1.0, hist, 1e-3, true);
   EXPECT_FALSE(o.touching);
+  // without rolling only the tangential spring exists (3 doubles); the rest is not touched
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(hist[k], 0.0);
+  EXPECT_EQ(hist[3], 0.4);
+  m.rolling.enabled = true;
+  m.rolling.kr = 1.0;
+  evaluate_pair(m, in, 1.0, hist, 1e-3, true);
   for (double v : hist) EXPECT_EQ(v, 0.0);
 }
 

@@ -1,0 +1,376 @@
+// LAMMPS-driven tests of pair granular/suspension and fix wall/suspension, through the library
+// API with the plugin loaded. Expectations come from outside the pair style's plumbing: an
+// O(N^2) minimum-image sum of the kernels (no neighbour list, no ghosts, no newton logic), the
+// reference's sphere-wall check value, conservation (sum of pair/local forces), a stored
+// reference file, and agreement between newton on/off and a restart.
+#include "plugin_command.h"
+
+#include "lammps.h"
+#include "library.h"
+#include "suspension_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace sus = lbfs::suspension;
+
+namespace {
+
+const std::string datadir = LBFS_PAIR_TEST_DIR;
+const std::string potdir = LBFS_POTENTIALS_DIR;
+
+struct Instance {
+  void *h;
+  explicit Instance(const std::string &newton)
+  {
+    const char *args[] = {"lbfs_pair_test", "-log", "none", "-screen", "none", "-nocite"};
+    h = lammps_open_no_mpi(6, const_cast<char **>(args), nullptr);
+    lbfs::install_plugin_command(static_cast<LAMMPS_NS::LAMMPS *>(h));
+    cmd("plugin load " LBFS_PLUGIN_PATH);
+    cmd("variable newton string " + newton);
+    cmd("variable datadir string " + datadir);
+    cmd("variable potdir string " + potdir);
+  }
+  ~Instance() { lammps_close(h); }
+  Instance(const Instance &) = delete;
+  Instance &operator=(const Instance &) = delete;
+  void cmd(const std::string &c) { lammps_command(h, c.c_str()); }
+  int natoms() { return static_cast<int>(lammps_get_natoms(h)); }
+};
+
+// per-atom force, torque and virial stress (stress/atom NULL virial), keyed by atom id
+struct Snapshot {
+  std::map<int, std::vector<double>> f, t, s;
+  std::vector<double> stress_sum = std::vector<double>(6, 0.0);
+};
+
+Snapshot snapshot(Instance &lmp)
+{
+  Snapshot out;
+  const int n = lmp.natoms();
+  auto *id = static_cast<int *>(lammps_extract_atom(lmp.h, "id"));
+  auto **f = static_cast<double **>(lammps_extract_atom(lmp.h, "f"));
+  auto **t = static_cast<double **>(lammps_extract_atom(lmp.h, "torque"));
+  auto **s = static_cast<double **>(lammps_extract_compute(lmp.h, "sa", 1, 2));
+  for (int i = 0; i < n; i++) {
+    out.f[id[i]] = {f[i][0], f[i][1], f[i][2]};
+    out.t[id[i]] = {t[i][0], t[i][1], t[i][2]};
+    out.s[id[i]] = std::vector<double>(s[i], s[i] + 6);
+    for (int k = 0; k < 6; k++) out.stress_sum[k] += s[i][k];
+  }
+  return out;
+}
+
+double max_abs(const std::map<int, std::vector<double>> &m)
+{
+  double big = 0.0;
+  for (const auto &kv : m)
+    for (double v : kv.second) big = std::max(big, std::fabs(v));
+  return big;
+}
+
+// largest difference between two per-atom maps
+double max_diff(const std::map<int, std::vector<double>> &a,
+                const std::map<int, std::vector<double>> &b)
+{
+  double d = 0.0;
+  for (const auto &kv : a) {
+    const auto &w = b.at(kv.first);
+    for (size_t k = 0; k < kv.second.size(); k++) d = std::max(d, std::fabs(kv.second[k] - w[k]));
+  }
+  return d;
+}
+
+// the model of in.common, built by hand from the file's documented values
+sus::PairModel common_model()
+{
+  sus::PairModel m;
+  m.normal.model = sus::NormalModel::Hooke;
+  m.normal.kn = 4000.0;
+  m.normal.damping = sus::DampingModel::Gamma;
+  m.normal.damp = 149.3356;
+  m.tangential.enabled = true;
+  m.tangential.kt = 800.0;
+  m.tangential.gammat = 5.0;
+  m.tangential.mu = 1.0;
+  m.rolling.enabled = true;
+  m.rolling.kr = 100.0;
+  m.rolling.gammar = 1.0;
+  m.rolling.mur = 0.1;
+  m.lubrication.enabled = true;
+  m.lubrication.delta = 1e-3;
+  m.lubrication.cut_n = 0.67;
+  m.lubrication.cut_t = 0.5;
+  m.lubrication.cut_r = 0.43;
+  m.lubrication.prefactor = 3.333e-3;
+  m.repulsion.enabled = true;
+  m.repulsion.fr = 1.0;
+  m.repulsion.lambda = 1e-3;
+  m.repulsion.cut = 0.02;
+  return m;
+}
+
+// O(N^2) minimum-image sum of the kernels with zero contact history
+Snapshot brute_force(Instance &lmp)
+{
+  Snapshot out;
+  const int n = lmp.natoms();
+  auto *id = static_cast<int *>(lammps_extract_atom(lmp.h, "id"));
+  auto **x = static_cast<double **>(lammps_extract_atom(lmp.h, "x"));
+  auto **v = static_cast<double **>(lammps_extract_atom(lmp.h, "v"));
+  auto **w = static_cast<double **>(lammps_extract_atom(lmp.h, "omega"));
+  auto *rad = static_cast<double *>(lammps_extract_atom(lmp.h, "radius"));
+  auto *rm = static_cast<double *>(lammps_extract_atom(lmp.h, "rmass"));
+  double lo[3], hi[3], xy, yz, xz;
+  int per[3], change;
+  lammps_extract_box(lmp.h, lo, hi, &xy, &yz, &xz, per, &change);
+  const sus::PairModel m = common_model();
+  std::vector<std::vector<double>> f(n, std::vector<double>(3, 0.0)), t = f;
+  double W[6] = {};
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      double d[3];
+      for (int k = 0; k < 3; k++) {
+        const double L = hi[k] - lo[k];
+        d[k] = x[i][k] - x[j][k];
+        d[k] -= L * std::round(d[k] / L);
+      }
+      sus::PairInput in;
+      in.a1 = rad[i];
+      in.a2 = rad[j];
+      in.d = {d[0], d[1], d[2]};
+      in.v1 = {v[i][0], v[i][1], v[i][2]};
+      in.v2 = {v[j][0], v[j][1], v[j][2]};
+      in.w1 = {w[i][0], w[i][1], w[i][2]};
+      in.w2 = {w[j][0], w[j][1], w[j][2]};
+      in.meff = rm[i] * rm[j] / (rm[i] + rm[j]);
+      double hist[6] = {};
+      const sus::PairOutput o = sus::evaluate_pair(m, in, 1.0, hist, 1e-3, false);
+      const double f1[3] = {o.f1.x, o.f1.y, o.f1.z};
+      const double t1[3] = {o.t1.x, o.t1.y, o.t1.z}, t2[3] = {o.t2.x, o.t2.y, o.t2.z};
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += f1[k];
+        f[j][k] -= f1[k];
+        t[i][k] += t1[k];
+        t[j][k] += t2[k];
+      }
+      W[0] += d[0] * f1[0];
+      W[1] += d[1] * f1[1];
+      W[2] += d[2] * f1[2];
+      W[3] += d[0] * f1[1];
+      W[4] += d[0] * f1[2];
+      W[5] += d[1] * f1[2];
+    }
+  for (int i = 0; i < n; i++) {
+    out.f[id[i]] = f[i];
+    out.t[id[i]] = t[i];
+  }
+  for (int k = 0; k < 6; k++) out.stress_sum[k] = -W[k];    // stress/atom = -1/2 sum r (x) F
+  return out;
+}
+
+void setup(Instance &lmp)
+{
+  lmp.cmd("include " + datadir + "/in.common");
+  lmp.cmd("compute sa all stress/atom NULL virial");
+  lmp.cmd("compute sum all reduce sum c_sa[1] c_sa[2] c_sa[3] c_sa[4] c_sa[5] c_sa[6]");
+  lmp.cmd("thermo_style custom step pe c_sum[1] c_sum[4]");
+}
+
+}    // namespace
+
+class NewtonSetting : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NewtonSetting, RunZeroMatchesBruteForceKernelSum)
+{
+  Instance lmp(GetParam());
+  setup(lmp);
+  lmp.cmd("run 0 post no");
+  ASSERT_EQ(lmp.natoms(), 64);
+  const Snapshot got = snapshot(lmp), want = brute_force(lmp);
+  const double fs = max_abs(want.f), ts = max_abs(want.t);
+  ASSERT_GT(fs, 10.0);    // contacts present
+  EXPECT_LT(max_diff(got.f, want.f), 1e-11 * fs);
+  EXPECT_LT(max_diff(got.t, want.t), 1e-11 * ts);
+  double ws = 0.0;
+  for (double v : want.stress_sum) ws = std::max(ws, std::fabs(v));
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(got.stress_sum[k], want.stress_sum[k], 1e-11 * ws) << k;
+}
+
+INSTANTIATE_TEST_SUITE_P(Pair, NewtonSetting, ::testing::Values("on", "off"));
+
+namespace {
+// 30 steps with history, then the forces of the final state (run 0 keeps the history)
+Snapshot after_run(Instance &lmp)
+{
+  setup(lmp);
+  lmp.cmd("run 30 post no");
+  lmp.cmd("run 0 post no");
+  return snapshot(lmp);
+}
+
+void write_reference(const std::string &path, const Snapshot &s)
+{
+  FILE *fp = fopen(path.c_str(), "w");
+  ASSERT_NE(fp, nullptr);
+  fprintf(fp, "# pair granular/suspension reference: in.common, 30 steps, newton on\n");
+  fprintf(fp, "# id fx fy fz tx ty tz, then 'virial' and the summed stress/atom (6)\n");
+  for (const auto &kv : s.f) {
+    fprintf(fp, "%d", kv.first);
+    for (double v : kv.second) fprintf(fp, " %.15e", v);
+    for (double v : s.t.at(kv.first)) fprintf(fp, " %.15e", v);
+    fprintf(fp, "\n");
+  }
+  fprintf(fp, "virial");
+  for (double v : s.stress_sum) fprintf(fp, " %.15e", v);
+  fprintf(fp, "\n");
+  fclose(fp);
+}
+
+Snapshot read_reference(const std::string &path)
+{
+  Snapshot s;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::string head;
+    ss >> head;
+    std::vector<double> vals;
+    double v;
+    while (ss >> v) vals.push_back(v);
+    if (head == "virial")
+      s.stress_sum = vals;
+    else {
+      s.f[std::stoi(head)] = {vals[0], vals[1], vals[2]};
+      s.t[std::stoi(head)] = {vals[3], vals[4], vals[5]};
+    }
+  }
+  return s;
+}
+}    // namespace
+
+TEST(PairLammps, HistoryAgreesNewtonOnOffRestartAndReference)
+{
+  const std::string restart = "pair_history.restart";
+  Snapshot on, off, again, zero_history;
+  {
+    Instance lmp("on");
+    on = after_run(lmp);
+    zero_history = brute_force(lmp);
+    lmp.cmd("write_restart " + restart);
+  }
+  {
+    Instance lmp("off");
+    off = after_run(lmp);
+  }
+  {
+    Instance lmp("on");
+    lmp.cmd("read_restart " + restart);
+    lmp.cmd("comm_modify vel yes");
+    lmp.cmd("neighbor 0.2 bin");
+    lmp.cmd("fix integrate all nve/sphere");
+    lmp.cmd("compute sa all stress/atom NULL virial");
+    lmp.cmd("compute sum all reduce sum c_sa[1] c_sa[2] c_sa[3] c_sa[4] c_sa[5] c_sa[6]");
+    lmp.cmd("thermo_style custom step pe c_sum[1] c_sum[4]");
+    lmp.cmd("run 0 post no");
+    again = snapshot(lmp);
+  }
+  const double fs = max_abs(on.f), ts = max_abs(on.t);
+  // the contact history matters in this state (so the comparisons below can fail)
+  EXPECT_GT(max_diff(on.f, zero_history.f), 1e-2 * fs);
+  EXPECT_LT(max_diff(on.f, off.f), 1e-10 * fs);
+  EXPECT_LT(max_diff(on.t, off.t), 1e-10 * ts);
+  EXPECT_LT(max_diff(on.f, again.f), 1e-12 * fs);
+  EXPECT_LT(max_diff(on.t, again.t), 1e-12 * ts);
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(on.stress_sum[k], again.stress_sum[k], 1e-9) << k;
+
+  const std::string ref = datadir + "/reference_history.txt";
+  if (const char *w = std::getenv("LBFS_PAIR_WRITE_REFERENCE")) {
+    write_reference(w, on);
+    GTEST_SKIP() << "wrote reference " << w;
+  }
+  const Snapshot want = read_reference(ref);
+  ASSERT_EQ(want.f.size(), 64u) << ref;
+  EXPECT_LT(max_diff(on.f, want.f), 1e-9 * fs);
+  EXPECT_LT(max_diff(on.t, want.t), 1e-9 * ts);
+  for (int k = 0; k < 6; k++)
+    EXPECT_NEAR(on.stress_sum[k], want.stress_sum[k], 1e-9 * std::fabs(want.stress_sum[k]) + 1e-9);
+}
+
+TEST(PairLammps, SingleMatchesCompute)
+{
+  Instance lmp("on");
+  setup(lmp);
+  lmp.cmd("compute pl all pair/local p1 p2 p7 p8 p9");
+  lmp.cmd("compute ids all property/local patom1 patom2");
+  lmp.cmd("run 30 post no");
+  lmp.cmd("run 0 post no");
+  const Snapshot got = snapshot(lmp);
+  auto **pl = static_cast<double **>(lammps_extract_compute(lmp.h, "pl", 2, 2));
+  auto **ids = static_cast<double **>(lammps_extract_compute(lmp.h, "ids", 2, 2));
+  const int rows = *static_cast<int *>(lammps_extract_compute(lmp.h, "pl", 2, 4));
+  ASSERT_GT(rows, 64);
+  std::map<int, std::vector<double>> sum;
+  for (const auto &kv : got.f) sum[kv.first] = {0.0, 0.0, 0.0};
+  int contacts = 0;
+  for (int r = 0; r < rows; r++) {
+    const int i = static_cast<int>(ids[r][0]), j = static_cast<int>(ids[r][1]);
+    for (int k = 0; k < 3; k++) {
+      sum[i][k] += pl[r][2 + k];
+      sum[j][k] -= pl[r][2 + k];
+    }
+    if (pl[r][1] < 0.0) {
+      contacts++;
+      EXPECT_NE(pl[r][0], 0.0) << "pair " << i << " " << j << " in contact without force";
+    }
+  }
+  EXPECT_GT(contacts, 5);
+  EXPECT_LT(max_diff(sum, got.f), 1e-10 * max_abs(got.f));
+}
+
+TEST(WallLammps, SphereWallCheckValueForceVectorAndVirial)
+{
+  Instance lmp("on");
+  lmp.cmd("units lj");
+  lmp.cmd("atom_style sphere");
+  lmp.cmd("atom_modify map array");
+  lmp.cmd("boundary p p f");
+  lmp.cmd("region box block -5 5 -5 5 0 10");
+  lmp.cmd("create_box 1 box");
+  lmp.cmd("create_atoms 1 single 0 0 1.01");
+  lmp.cmd("create_atoms 1 single 0 0 8.5");
+  lmp.cmd("set atom * diameter 2.0 density 1.0");
+  lmp.cmd("velocity all set 0 0 -1");
+  lmp.cmd("comm_modify vel yes");
+  lmp.cmd("pair_style granular/suspension viscosity 1.0");
+  lmp.cmd("pair_coeff * * normal hooke 4000");
+  lmp.cmd("fix w all wall/suspension zlo EDGE zhi 9.6 file " + potdir +
+          "/lbfs_consistent.suspension wall");
+  lmp.cmd("compute sa all stress/atom NULL virial");
+  lmp.cmd("compute sum all reduce sum c_sa[3]");
+  lmp.cmd("thermo_style custom step c_sum f_w[3] f_w[6]");
+  lmp.cmd("run 0 post no");
+  auto **f = static_cast<double **>(lammps_extract_atom(lmp.h, "f"));
+  auto **s = static_cast<double **>(lammps_extract_compute(lmp.h, "sa", 1, 2));
+  // reference check value: sphere-wall squeeze, subtracted form, h = 0.01, U = 1, mu_f = 1
+  EXPECT_NEAR(f[0][2], 1856.822, 0.5e-3);
+  const double fw_lo = *static_cast<double *>(lammps_extract_fix(lmp.h, "w", 0, 1, 2, 0));
+  EXPECT_DOUBLE_EQ(fw_lo, -f[0][2]);
+  // atom 2 moves away from the top wall at h = 9.6 - 8.5 - 1 = 0.1: attracted (pulled up)
+  EXPECT_GT(f[1][2], 0.0);
+  const double fw_hi = *static_cast<double *>(lammps_extract_fix(lmp.h, "w", 0, 1, 5, 0));
+  EXPECT_DOUBLE_EQ(fw_hi, -f[1][2]);
+  // per-atom virial: -(distance to the wall) (x) force, the full pair term to the atom
+  EXPECT_NEAR(s[0][2], -1.01 * f[0][2], 1e-9 * std::fabs(f[0][2]));
+  EXPECT_NEAR(s[1][2], -(-1.1) * f[1][2], 1e-9 * std::fabs(f[1][2]));
+}
