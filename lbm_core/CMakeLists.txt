@@ -7,6 +7,8 @@ add_library(lbm_core STATIC
   stepper_common.cpp
   liquid_stepper.cpp
   free_surface_stepper.cpp
+  particles_moving_spheres.cpp
+  particles_direct_forcing.cpp
 )
 set_target_properties(lbm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lbm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,0 +1,333 @@
+#include "particles_moving_spheres.h"
+
+#include "kernels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace lbfs {
+
+using namespace d3q19;
+using particles::cross;
+using particles::displacement;
+
+void MovingSphereOptions::validate() const
+{
+  if (!(uncovered_interface_fill >= 0.0 && uncovered_interface_fill <= 1.0))
+    throw Error("lbfs::MovingSphereOptions: uncovered_interface_fill must lie in [0, 1]");
+}
+
+MovingSpheres::MovingSpheres(Fluid &fluid, MovingSphereOptions options) : opt_(options)
+{
+  opt_.validate();
+  fluid.enable_moving_solids();
+  for (const Block &b : fluid.blocks()) {
+    BlockState s;
+    s.owner.assign(b.ncells(), -1);
+    s.next.assign(b.ncells(), -1);
+    state_.push_back(std::move(s));
+  }
+}
+
+void MovingSpheres::set_spheres(const SphereState *spheres, std::size_t n)
+{
+  if (!spheres_.empty() && n != spheres_.size())
+    throw Error("lbfs::MovingSpheres::set_spheres: the number of spheres changed (" +
+                std::to_string(spheres_.size()) + " -> " + std::to_string(n) + ")");
+  for (std::size_t k = 0; k < n; ++k) {
+    const SphereState &s = spheres[k];
+    bool ok = std::isfinite(s.radius) && s.radius > 0.0;
+    for (int d = 0; d < 3; ++d)
+      ok = ok && std::isfinite(s.x[d]) && std::isfinite(s.v[d]) && std::isfinite(s.omega[d]);
+    if (!ok)
+      throw Error("lbfs::MovingSpheres::set_spheres: sphere " + std::to_string(k) +
+                  " has a non-finite state or radius <= 0");
+  }
+  spheres_.assign(spheres, spheres + n);
+  loads_.assign(n, SphereLoad{});
+}
+
+long long MovingSpheres::solid_cells(std::size_t k) const
+{
+  long long cnt = 0;
+  // state_ and the fluid's blocks are in the same order; cells lists hold ghosts too, so count
+  // by the owner array over interior cells through the stored indices.
+  for (const BlockState &s : state_)
+    for (std::size_t c : s.cells)
+      if (s.owner[c] == static_cast<int>(k) && s.next[c] == -2) ++cnt;    // marked interior
+  return cnt;
+}
+
+void MovingSpheres::body_velocity(const Block &b, std::size_t c, int k, double u[3]) const
+{
+  const SphereState &s = spheres_[k];
+  const Int3 l = b.coords(c), o = b.offset();
+  const DomainSpec &dom = b.domain();
+  double r[3];
+  for (int d = 0; d < 3; ++d)
+    r[d] = displacement(o[d] + l[d], s.x[d], dom.size[d], dom.periodic(d));
+  double w[3];
+  cross(s.omega, r, w);
+  for (int d = 0; d < 3; ++d) u[d] = s.v[d] + w[d];
+}
+
+// next[c] = sphere covering c (lowest index wins), for all cells of the block (ghosts included)
+// that are fluid, gas or already ours; walls, static obstacles and foreign solids are left alone.
+void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
+{
+  const DomainSpec &dom = b.domain();
+  const Int3 e = b.extent(), o = b.offset();
+  s.next_cells.clear();
+  for (std::size_t k = 0; k < spheres_.size(); ++k) {
+    const SphereState &sp = spheres_[k];
+    const double r2 = sp.radius * sp.radius;
+    // Periodic images of the centre that can touch the block (ghosts included).
+    int nimg[3], img0[3];
+    for (int d = 0; d < 3; ++d) {
+      img0[d] = dom.periodic(d) ? -1 : 0;
+      nimg[d] = dom.periodic(d) ? 3 : 1;
+    }
+    for (int iz = 0; iz < nimg[2]; ++iz)
+      for (int iy = 0; iy < nimg[1]; ++iy)
+        for (int ix = 0; ix < nimg[0]; ++ix) {
+          const int im[3] = {img0[0] + ix, img0[1] + iy, img0[2] + iz};
+          int lo[3], hi[3];
+          bool empty = false;
+          for (int d = 0; d < 3; ++d) {
+            const double c = sp.x[d] + im[d] * dom.size[d] - o[d];
+            lo[d] = std::max(-1, static_cast<int>(std::ceil(c - sp.radius)));
+            hi[d] = std::min(e[d], static_cast<int>(std::floor(c + sp.radius)));
+            empty = empty || lo[d] > hi[d];
+          }
+          if (empty) continue;
+          for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+              for (int x = lo[0]; x <= hi[0]; ++x) {
+                const double dx = x + o.x - (sp.x[0] + im[0] * dom.size.x);
+                const double dy = y + o.y - (sp.x[1] + im[1] * dom.size.y);
+                const double dz = z + o.z - (sp.x[2] + im[2] * dom.size.z);
+                if (dx * dx + dy * dy + dz * dz >= r2) continue;
+                const std::size_t c = b.index(x, y, z);
+                if (s.next[c] >= 0) continue;
+                const std::uint8_t t = b.type(c);
+                if (is_solid(t) && s.owner[c] < 0) continue;    // wall, obstacle, foreign solid
+                s.next[c] = static_cast<int>(k);
+                s.next_cells.push_back(c);
+              }
+        }
+  }
+}
+
+void MovingSpheres::place(Fluid &fluid) { revoxelise(fluid, false); }
+
+void MovingSpheres::before_stream(Fluid &fluid)
+{
+  revoxelise(fluid, true);
+  compute_loads(fluid);
+}
+
+void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
+{
+  std::vector<Block> &blocks = fluid.blocks();
+  HaloExchange &halo = fluid.halo();
+  const double rho_gas = fluid.params().rho_gas;
+  stats_ = MovingSphereStats{};
+  long long changed = 0;
+  std::vector<std::vector<std::size_t>> candidates(blocks.size());
+
+  // Phase 1: new voxelisation; covered cells give their mass to the pool; uncovered cells are
+  // set to gas for now ("pending": owner >= 0, next < 0).
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    Block &b = blocks[bi];
+    BlockState &s = state_[bi];
+    const std::size_t n = b.ncells();
+    for (std::size_t c : s.cells) s.next[c] = -1;    // clear the interior marks of solid_cells()
+    voxelise_block(b, s);
+    for (std::size_t c : s.next_cells) {
+      const int k = s.next[c];
+      const Int3 l = b.coords(c);
+      const bool interior = b.is_interior(l.x, l.y, l.z);
+      if (s.owner[c] < 0) {    // newly covered
+        const std::uint8_t t = b.type(c);
+        if (interior) {
+          double m = 0.0;
+          if (t == kLiquid)
+            for (int i = 0; i < kQ; ++i) m += b.f(i, c);
+          else if (t == kInterface)
+            m = b.mass[c];
+          stats_.covered_mass += m;
+          ++stats_.covered;
+        }
+        b.set_type(c, kMovingSolid);
+        b.fill[c] = 0.0;
+        b.mass[c] = 0.0;
+        ++changed;
+      }
+      double u[3];
+      body_velocity(b, c, k, u);
+      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = u[d];
+    }
+    for (std::size_t c : s.cells) {
+      if (s.next[c] >= 0) continue;    // still covered
+      b.set_type(c, kGas);
+      b.fill[c] = 0.0;
+      b.mass[c] = 0.0;
+      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = 0.0;
+      ++changed;
+    }
+  }
+  changed = halo.sum(changed);
+
+  auto pending = [](const BlockState &s, std::size_t c) { return s.owner[c] >= 0 && s.next[c] < 0; };
+  if (changed > 0) {
+    // Phase 2: an uncovered interior cell with a fluid neighbour that was fluid before this
+    // call becomes fluid (provisionally kLiquid), otherwise it stays gas.
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      Block &b = blocks[bi];
+      BlockState &s = state_[bi];
+      for (std::size_t c : s.cells) {
+        if (!pending(s, c)) continue;
+        const Int3 l = b.coords(c);
+        if (!b.is_interior(l.x, l.y, l.z)) continue;
+        bool fluid_nb = false;
+        for (int i = 1; i < kQ && !fluid_nb; ++i) {
+          const std::size_t nb = c + b.neighbour_offset(i);
+          fluid_nb = is_fluid(b.type(nb)) && !pending(s, nb);
+        }
+        if (fluid_nb) {
+          b.set_type(c, kLiquid);
+          candidates[bi].push_back(c);
+        } else {
+          for (int i = 0; i < kQ; ++i) b.f(i, c) = 0.0;
+          ++stats_.uncovered;
+          ++stats_.uncovered_gas;
+        }
+      }
+    }
+    halo.exchange(Field::kFlags);
+    // Phase 3: a fluid candidate touching gas (old gas or uncovered gas) becomes interface, else
+    // liquid; PDFs f^eq(mean rho of the old fluid neighbours, body velocity); mass from the pool.
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      Block &b = blocks[bi];
+      BlockState &s = state_[bi];
+      const std::size_t n = b.ncells();
+      for (std::size_t c : candidates[bi]) {
+        bool gas_nb = false;
+        double rho = 0.0;
+        int cnt = 0;
+        for (int i = 1; i < kQ; ++i) {
+          const std::size_t nb = c + b.neighbour_offset(i);
+          const std::uint8_t t = b.type(nb);
+          gas_nb = gas_nb || t == kGas;
+          if (is_fluid(t) && !pending(s, nb)) {
+            double r = 0.0;
+            for (int q = 0; q < kQ; ++q) r += b.f(q, nb);
+            rho += r;
+            ++cnt;
+          }
+        }
+        rho = cnt > 0 ? rho / cnt : rho_gas;
+        double u[3];
+        body_velocity(b, c, s.owner[c], u);
+        double m = 0.0;
+        for (int i = 0; i < kQ; ++i) {
+          b.f(i, c) = feq(i, rho, u[0], u[1], u[2]);
+          m += b.f(i, c);
+        }
+        b.macro[c] = m;
+        for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+        if (gas_nb) {
+          const double phi = opt_.uncovered_interface_fill;
+          b.set_type(c, kInterface);
+          b.fill[c] = phi;
+          b.mass[c] = phi * m;
+          stats_.uncovered_mass += phi * m;
+          ++stats_.uncovered_interface;
+        } else {
+          b.fill[c] = 1.0;
+          b.mass[c] = m;
+          stats_.uncovered_mass += m;
+          ++stats_.uncovered_liquid;
+        }
+        ++stats_.uncovered;
+      }
+    }
+    halo.exchange(Field::kFlags);
+    for (Block &b : blocks) mark_interface_neighbourhood(b);
+    for (Field f : {Field::kFlags, Field::kFill, Field::kMass, Field::kPdf}) halo.exchange(f);
+  }
+
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    Block &b = blocks[bi];
+    BlockState &s = state_[bi];
+    for (std::size_t c : s.cells)
+      if (s.next[c] < 0) s.owner[c] = -1;
+    for (std::size_t c : s.next_cells) s.owner[c] = s.next[c];
+    std::swap(s.cells, s.next_cells);
+    // Mark interior solid cells (next = -2) for solid_cells(); cleared at the next call.
+    for (std::size_t c : s.cells) {
+      const Int3 l = b.coords(c);
+      s.next[c] = b.is_interior(l.x, l.y, l.z) ? -2 : -1;
+    }
+  }
+  if (conserve) fluid.add_to_excess_pool(stats_.covered_mass - stats_.uncovered_mass);
+}
+
+void MovingSpheres::compute_loads(Fluid &fluid)
+{
+  const double rho_gas = fluid.params().rho_gas;
+  for (SphereLoad &l : loads_) l = SphereLoad{};
+  double ladd = 0.0;
+  long long links = 0;
+  std::vector<Block> &blocks = fluid.blocks();
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Block &b = blocks[bi];
+    const BlockState &s = state_[bi];
+    const std::size_t n = b.ncells();
+    const double *a = b.pdf();
+    const DomainSpec &dom = b.domain();
+    const Int3 o = b.offset();
+    for (std::size_t sc : s.cells) {
+      const int k = s.owner[sc];
+      const Int3 ls = b.coords(sc);
+      const SphereState &sp = spheres_[k];
+      SphereLoad &load = loads_[k];
+      for (int i = 1; i < kQ; ++i) {
+        // Fluid cell c = s + c_i pulls direction i from the solid s (as in stream_collide).
+        const Int3 lc{ls.x + kCx[i], ls.y + kCy[i], ls.z + kCz[i]};
+        if (!b.is_interior(lc.x, lc.y, lc.z)) continue;
+        const std::size_t c = sc + b.neighbour_offset(i);
+        const std::uint8_t t = b.type(c);
+        if (!is_fluid(t)) continue;
+        const int io = opposite(i);
+        const double out_pop = a[io * n + c];
+        double rho = 0.0;
+        for (int q = 0; q < kQ; ++q) rho += a[q * n + c];
+        const double uw_dot = kCx[i] * b.solid_velocity[sc] + kCy[i] * b.solid_velocity[n + sc] +
+                              kCz[i] * b.solid_velocity[2 * n + sc];
+        const double ladd_term = 6.0 * kW[i] * rho * uw_dot;
+        const double f_in = out_pop + ladd_term;
+        const double g = -(out_pop + f_in) + 2.0 * kW[i] * rho_gas;
+        const double mom[3] = {g * kCx[i], g * kCy[i], g * kCz[i]};
+        double r[3];
+        for (int d = 0; d < 3; ++d)
+          r[d] = displacement(o[d] + ls[d] + 0.5 * (d == 0 ? kCx[i] : (d == 1 ? kCy[i] : kCz[i])),
+                              sp.x[d], dom.size[d], dom.periodic(d));
+        double tq[3];
+        cross(r, mom, tq);
+        for (int d = 0; d < 3; ++d) {
+          load.force[d] += mom[d];
+          load.torque[d] += tq[d];
+        }
+        if (t == kLiquid) ladd += ladd_term;
+        ++links;
+      }
+    }
+  }
+  stats_.ladd_mass = ladd;
+  stats_.links = links;
+  fluid.add_to_excess_pool(-ladd);
+}
+
+}    // namespace lbfs

@@ -1,0 +1,83 @@
+#pragma once
+// Moving rigid spheres by moving bounce-back (Ladd 1994) with mass-conserving re-voxelisation.
+//
+// A coupling stage, not part of the stepper: put before_stream() into StepHooks::before_stream
+// (stepper_common.h). Each call
+//   1. re-voxelises every sphere on every block of this process (interior and ghost cells):
+//      nodes r with |r - x| < radius become kMovingSolid with solid_velocity = v + omega x (r - x);
+//   2. moves mass so that the invariant M = sum_liquid rho + sum_interface m + pool is unchanged
+//      (cover: the cell's mass goes to the pool; uncover: the new cell's mass comes from the pool;
+//      Ladd term: the mass it will inject into liquid cells in the coming stream is taken from
+//      the pool in advance) -- see docs/lbm_core_particles.md for the proof;
+//   3. computes, from the same post-collision PDFs the coming stream will bounce back, the
+//      gauge momentum-exchange force and torque on each sphere (link-wise, torque about the centre
+//      with the link mid-point as lever arm). Only links whose fluid cell is an interior cell of a
+//      block count, so summing loads() over all processes counts every link exactly once.
+// Sphere i of set_spheres() keeps its identity between calls (index = identity).
+
+#include "fluid.h"
+#include "particles_types.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace lbfs {
+
+struct MovingSphereOptions {
+  // Fill level given to an uncovered cell that becomes an interface cell (its mass phi*rho comes
+  // from the pool). 0 matches the stepper's own refilling of new interface cells.
+  double uncovered_interface_fill = 0.0;
+  void validate() const;
+};
+
+// What the last call did on this process (interior cells only).
+struct MovingSphereStats {
+  long long covered = 0, uncovered = 0, links = 0;
+  long long uncovered_liquid = 0, uncovered_interface = 0, uncovered_gas = 0;
+  double covered_mass = 0.0;      // put into the pool
+  double uncovered_mass = 0.0;    // taken from the pool
+  double ladd_mass = 0.0;         // mass the coming stream's Ladd terms add to liquid cells
+};
+
+class MovingSpheres {
+ public:
+  // Enables Block::solid_velocity / solid_force on the fluid.
+  explicit MovingSpheres(Fluid &fluid, MovingSphereOptions options = {});
+
+  // The spheres for the next before_stream() (copied). The count may not change later.
+  void set_spheres(const SphereState *spheres, std::size_t n);
+  void set_spheres(const std::vector<SphereState> &s) { set_spheres(s.data(), s.size()); }
+
+  // Initial voxelisation (call once, before the stepper is constructed): covered fluid is
+  // discarded without touching the pool, as if the sphere had been there from the start.
+  void place(Fluid &fluid);
+  // The coupling stage (StepHooks::before_stream). Collective over processes (halo exchanges).
+  void before_stream(Fluid &fluid);
+
+  // Load on each sphere from this process's blocks, for the stream that follows the last
+  // before_stream() (the caller sums over processes).
+  const std::vector<SphereLoad> &loads() const { return loads_; }
+  const MovingSphereStats &stats() const { return stats_; }
+  // Interior solid cells of sphere k on this process (its lattice volume, summed over ranks).
+  long long solid_cells(std::size_t k) const;
+  std::size_t size() const { return spheres_.size(); }
+
+ private:
+  struct BlockState {
+    std::vector<int> owner;        // sphere covering the cell (-1: none), ghosts included
+    std::vector<int> next;         // scratch for the new voxelisation
+    std::vector<std::size_t> cells, next_cells;
+  };
+  void revoxelise(Fluid &fluid, bool conserve);
+  void compute_loads(Fluid &fluid);
+  void voxelise_block(const Block &b, BlockState &s);
+  void body_velocity(const Block &b, std::size_t c, int k, double u[3]) const;
+
+  MovingSphereOptions opt_;
+  std::vector<SphereState> spheres_;
+  std::vector<BlockState> state_;
+  std::vector<SphereLoad> loads_;
+  MovingSphereStats stats_;
+};
+
+}    // namespace lbfs
