@@ -10,7 +10,7 @@ cache=${LBFS_CACHE:-$top/.cache}
 dest=$cache/lammps-stock
 jobs=${JOBS:-2}
 
-if [ -x "$dest/build/lmp" ] && "$dest/build/lmp" -h 2>/dev/null | grep -q PLUGIN; then
+if [ -x "$dest/build/lmp" ] && "$dest/build/lmp" -h 2>/dev/null | grep PLUGIN >/dev/null; then
   echo "build_stock_lammps: nothing to do: $dest/build/lmp exists and has PLUGIN"
   exit 0
 fi
@@ -24,5 +24,5 @@ mkdir -p "$dest/build" && cd "$dest/build"
 cmake ../cmake -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=on -DPKG_PLUGIN=on \
   -DPKG_GRANULAR=on -DLAMMPS_EXCEPTIONS=off -DBUILD_OMP=on -DLAMMPS_SIZES=smallbig >cmake.log
 make -j"$jobs" >make.log 2>&1 || { tail -30 make.log; exit 1; }
-"$dest/build/lmp" -h | grep -q PLUGIN
+"$dest/build/lmp" -h | grep PLUGIN >/dev/null
 echo "build_stock_lammps: built $dest/build/lmp"
