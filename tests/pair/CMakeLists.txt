@@ -65,10 +65,10 @@ lbfs_pair_error(cutoff_below_delta
                 -var coeff "normal hooke 4000 lubrication jeffrey_onishi 0.1 0.67 0.05 0.43")
 lbfs_pair_error(no_viscosity
                 "lubrication needs the fluid viscosity: give 'pair_style granular/suspension viscosity <mu_f>'"
-                -var pstyle novisc -var coeff "file ${pot}/lbfs_authors.suspension pair")
+                -var visc 0 -var coeff "file ${pot}/lbfs_authors.suspension pair")
 lbfs_pair_error(bad_viscosity
                 "Illegal pair_style granular/suspension command: viscosity must be > 0, got -2"
-                -var pstyle "viscosity -2")
+                -var visc -2)
 lbfs_pair_error(missing_entry "no entry 'nosuch' in potentials file"
                 -var coeff "file ${pot}/lbfs_authors.suspension nosuch")
 lbfs_pair_error(wrong_units "requires lj units but real units are in use"
