@@ -83,7 +83,7 @@ lbfs_script_test(plugin_refuses_integer_size_mismatch fail
 find_program(DEBIAN_LMP lmp PATHS /usr/bin NO_DEFAULT_PATH)
 if(DEBIAN_LMP)
   lbfs_script_test(debian_lmp_python_route ok
-                   "LBFS: registered [1-9][0-9]* styles from .*LBFS styles:\n  command lbfs/info"
+                   "LBFS: registered [1-9][0-9]* styles from .*LBFS styles:.*  pair granular/suspension"
                    COMMAND ${DEBIAN_LMP} -log none -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
                            -var lbfs_include ${CMAKE_SOURCE_DIR}/plugin/lbfs_register.lmp
                            -in ${here}/in.python_route
@@ -95,6 +95,6 @@ set(LBFS_STOCK_LMP "${CMAKE_SOURCE_DIR}/.cache/lammps-stock/build/lmp" CACHE FIL
     "PLUGIN-enabled stock LAMMPS 29Sep2021 for the `stock` test")
 add_test(NAME stock_lammps_loads_plugin
          COMMAND ${CMAKE_COMMAND} "-DCMD=${LBFS_STOCK_LMP};-log;none;-nocite;-var;lbfs_plugin;$<TARGET_FILE:lbfsplugin>;-in;${here}/in.plugin_list"
-                 -DEXPECT=ok "-DREGEX=LBFS styles:\n  command lbfs/info"
+                 -DEXPECT=ok "-DREGEX=LBFS styles:.*  pair granular/suspension"
                  -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/stock -P ${run_check})
 set_tests_properties(stock_lammps_loads_plugin PROPERTIES LABELS "plugin;stock;long")
