@@ -266,9 +266,10 @@ inline LubricationGapTerms lubrication_gap_terms(const LubricationParams &p, dou
   const double ht = (p.reg == LubRegularisation::Max) ? std::max(h, p.delta)
                                                       : std::max(h, 0.0) + p.delta;
   if (p.form == LubForm::Subtracted) {
-    g.sn = ell / ht - ell / std::max(ht, std::max(h, p.cut_n));
-    g.lt = std::log(std::max(ht, std::max(h, p.cut_t)) / ht);
-    g.lr = std::log(std::max(ht, std::max(h, p.cut_r)) / ht);
+    // each term is exactly zero from its cutoff on (skip the logarithms there)
+    if (h < p.cut_n) g.sn = ell / ht - ell / std::max(ht, p.cut_n);
+    if (h < p.cut_t) g.lt = std::log(std::max(ht, p.cut_t) / ht);
+    if (h < p.cut_r) g.lr = std::log(std::max(ht, p.cut_r) / ht);
   } else {
     if (h < p.cut_n) g.sn = ell / ht;
     if (h < p.cut_t) g.lt = std::log(ell / ht);
