@@ -79,3 +79,7 @@ lbfs_pair_error(wall_no_spring
 lbfs_pair_error(wall_periodic
                 "Illegal fix wall/suspension command: wall at EDGE of a periodic dimension"
                 -var boundary "p p p" -var wall "fix w all wall/suspension zlo EDGE normal hooke 4000")
+lbfs_pair_error(viscosity_differs_from_fluid
+                "viscosity 1 on the pair_style line differs from the fluid's 2 \\(fix lb/freesurface\\)"
+                -var boundary "p p p" -var coeff "file ${pot}/lbfs_authors.suspension pair"
+                -var wall "fix lb all lb/freesurface dx 0.5 nu 2.0 density 1.0")

@@ -374,3 +374,29 @@ TEST(WallLammps, SphereWallCheckValueForceVectorAndVirial)
   EXPECT_NEAR(s[0][2], -1.01 * f[0][2], 1e-9 * std::fabs(f[0][2]));
   EXPECT_NEAR(s[1][2], -(-1.1) * f[1][2], 1e-9 * std::fabs(f[1][2]));
 }
+
+TEST(PairLammps, ViscosityComesFromTheFluidFix)
+{
+  // the reference vector case (a1 = 1, a2 = 1.2, subtracted form) at mu_f = rho nu = 2:
+  // twice the tabulated F1 = (-552.4429, -26.1497, 0), T1z = 33.3005, T2z = 23.1536
+  Instance lmp("on");
+  for (const char *c :
+       {"units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
+        "region box block -5 5 -5 5 -5 5", "create_box 2 box", "create_atoms 1 single 0 0 0",
+        "create_atoms 2 single -2.21 0 0", "set atom 1 diameter 2.0 density 1.0",
+        "set atom 2 diameter 2.4 density 1.0", "velocity all set 0 0 0",
+        "set atom 1 vx 1.0 vy 1.0", "set atom 1 omega 0 0 -1", "comm_modify vel yes",
+        "pair_style granular/suspension",
+        "pair_coeff * * normal hooke 4000 lubrication jeffrey_onishi 1e-3 0.67 0.5 0.43",
+        "fix lb all lb/freesurface dx 0.5 nu 2.0 density 1.0", "run 0 post no"})
+    lmp.cmd(c);
+  auto **f = static_cast<double **>(lammps_extract_atom(lmp.h, "f"));
+  auto **t = static_cast<double **>(lammps_extract_atom(lmp.h, "torque"));
+  auto *id = static_cast<int *>(lammps_extract_atom(lmp.h, "id"));
+  const int i1 = id[0] == 1 ? 0 : 1, i2 = 1 - i1;
+  EXPECT_NEAR(f[i1][0], 2 * -552.4429, 2 * 0.5e-4);
+  EXPECT_NEAR(f[i1][1], 2 * -26.1497, 2 * 0.5e-4);
+  EXPECT_NEAR(t[i1][2], 2 * 33.3005, 2 * 0.5e-4);
+  EXPECT_NEAR(t[i2][2], 2 * 23.1536, 2 * 0.5e-4);
+  EXPECT_DOUBLE_EQ(f[i2][0], -f[i1][0]);
+}
