@@ -1,0 +1,231 @@
+// Hand-computable cases of the particle kernels: voxelisation, link force, consistency with the
+// stream-collide kernel's own momentum exchange, decomposition independence, Newton's third law.
+#include "particle_scenarios.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+
+namespace lbfs::test {
+namespace {
+
+long long brute_count(const SphereState &s, Int3 size)
+{
+  long long n = 0;
+  for (int z = 0; z < size.z; ++z)
+    for (int y = 0; y < size.y; ++y)
+      for (int x = 0; x < size.x; ++x) {
+        const int g[3] = {x, y, z};
+        double r2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          const double dd = particles::displacement(g[d], s.x[d], size[d], true);
+          r2 += dd * dd;
+        }
+        n += r2 < s.radius * s.radius;
+      }
+  return n;
+}
+
+// Every node with |r - x| < R (minimum image) is solid exactly once over all blocks, also for a
+// sphere that wraps around the periodic faces.
+TEST(ParticlesUnit, VoxelisationMatchesBruteForceOverBlocks)
+{
+  FluidParams p;
+  auto fluid = Fluid::make_local(box(20, 18, 16, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p, {2, 1, 2});
+  fluid->initialize([](Int3) { return CellInit{}; });
+  std::vector<SphereState> s{sphere_at(10.3, 9.7, 8.1, 3.2), sphere_at(0.2, 17.5, 15.6, 2.7)};
+  MovingSpheres bb(*fluid);
+  bb.set_spheres(s);
+  bb.place(*fluid);
+  for (std::size_t k = 0; k < s.size(); ++k) EXPECT_EQ(bb.solid_cells(k), brute_count(s[k], {20, 18, 16})) << k;
+  long long solid = 0;
+  fluid->for_each_cell([&](Int3, const CellSample &c) { solid += c.type == kMovingSolid; });
+  EXPECT_EQ(solid, brute_count(s[0], {20, 18, 16}) + brute_count(s[1], {20, 18, 16}));
+}
+
+// One-node sphere moving at U through fluid at rest with density rho: each of the 18 links gives
+// (2 w rho - 6 w rho c.U - 2 w rho_G) c, whose sum is -6 rho sum_i w_i c_i c_i . U = -2 rho U.
+// Lever arms c_i/2 are parallel to the link forces, so the torque is zero.
+TEST(ParticlesUnit, OneNodeSphereForceIsMinusTwoRhoU)
+{
+  FluidParams p;
+  const double rho = 1.05;
+  auto fluid = Fluid::make_local(box(8, 8, 8, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  fluid->initialize([&](Int3) { CellInit c; c.rho = rho; return c; });
+  SphereState s = sphere_at(4.0, 4.0, 4.0, 0.5);
+  s.v[0] = 0.01;
+  s.v[1] = -0.02;
+  s.v[2] = 0.005;
+  MovingSpheres bb(*fluid);
+  bb.set_spheres(&s, 1);
+  bb.place(*fluid);
+  bb.before_stream(*fluid);
+  ASSERT_EQ(bb.stats().links, 18);
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(bb.loads()[0].force[d], -2.0 * rho * s.v[d], 1e-15);
+    EXPECT_NEAR(bb.loads()[0].torque[d], 0.0, 1e-16);
+  }
+}
+
+// The loads computed before the stream equal what the stream-collide kernel itself accumulates in
+// Block::solid_force (an independent code path), for translating and rotating spheres in a
+// sheared flow, on 1 and on 4 blocks; the 4-block sum equals the 1-block result. Sphere 1 wraps
+// around the periodic faces: the kernel files the links whose solid node lies beyond a periodic
+// face under the box-face forces instead of solid_force, so only sphere 0 is compared with the
+// kernel; both are compared across decompositions.
+TEST(ParticlesUnit, LoadsMatchKernelSolidForceAndDecomposition)
+{
+  std::array<SphereLoad, 2> ref{};
+  for (Int3 parts : {Int3{1, 1, 1}, Int3{2, 2, 1}}) {
+    FluidParams p;
+    p.tau = 0.7;
+    auto fluid = Fluid::make_local(box(24, 20, 16, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p, parts);
+    fluid->initialize([](Int3 g) {
+      CellInit c;
+      c.u = {0.02 * std::sin(2 * M_PI * g.z / 16.0), 0.01 * std::cos(2 * M_PI * g.x / 24.0), 0.0};
+      c.rho = 1.0 + 0.001 * std::sin(2 * M_PI * g.y / 20.0);
+      return c;
+    });
+    std::vector<SphereState> s{sphere_at(11.6, 9.3, 7.8, 4.3), sphere_at(23.2, 1.0, 12.5, 2.9)};
+    s[0].v[0] = 0.01;
+    s[0].omega[2] = 0.003;
+    s[1].v[2] = -0.02;
+    s[1].omega[0] = -0.004;
+    MovingSpheres bb(*fluid);
+    bb.set_spheres(s);
+    bb.place(*fluid);
+    StepHooks h;
+    h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
+    LiquidStepper st(*fluid, h);
+    for (int k = 0; k < 5; ++k) {
+      for (SphereState &q : s)
+        for (int d = 0; d < 3; ++d) q.x[d] += q.v[d];
+      bb.set_spheres(s);
+      st.step();
+    }
+    // Kernel's per-node force, summed over interior solid nodes of each sphere.
+    double kf[2][3] = {};
+    for (const Block &b : fluid->blocks()) {
+      const Int3 e = b.extent(), o = b.offset();
+      const std::size_t n = b.ncells();
+      for (int z = 0; z < e.z; ++z)
+        for (int y = 0; y < e.y; ++y)
+          for (int x = 0; x < e.x; ++x) {
+            const std::size_t c = b.index(x, y, z);
+            if (b.type(c) != kMovingSolid) continue;
+            int k = -1;
+            for (int q = 0; q < 2 && k < 0; ++q) {
+              double r2 = 0.0;
+              const int g[3] = {o.x + x, o.y + y, o.z + z};
+              for (int d = 0; d < 3; ++d) {
+                const double dd = particles::displacement(g[d], s[q].x[d], b.domain().size[d], true);
+                r2 += dd * dd;
+              }
+              if (r2 < s[q].radius * s[q].radius) k = q;
+            }
+            ASSERT_GE(k, 0);
+            for (int d = 0; d < 3; ++d) kf[k][d] += b.solid_force[d * n + c];
+          }
+    }
+    for (int k = 0; k < 2; ++k)
+      for (int d = 0; d < 3; ++d) {
+        if (k == 0) {
+          EXPECT_NEAR(bb.loads()[k].force[d], kf[k][d], 1e-13) << k << " " << d;
+        }
+        if (parts.x == 1) {
+          ref[k] = bb.loads()[k];
+        } else {
+          EXPECT_NEAR(bb.loads()[k].force[d], ref[k].force[d], 1e-13);
+          EXPECT_NEAR(bb.loads()[k].torque[d], ref[k].torque[d], 1e-12);
+        }
+      }
+  }
+}
+
+// Direct forcing: the fluid's momentum changes in one step by exactly minus the sum of the
+// particle forces (the reaction enters through the Guo term), for moving, rotating, overlapping
+// particles on 2 blocks.
+TEST(ParticlesUnit, DirectForcingNewtonThirdLaw)
+{
+  FluidParams p;
+  p.tau = 0.8;
+  auto fluid = Fluid::make_local(box(20, 16, 16, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p, {2, 1, 1});
+  fluid->initialize([](Int3 g) {
+    CellInit c;
+    c.u = {0.01 * std::sin(2 * M_PI * g.y / 16.0), 0.0, 0.005 * std::cos(2 * M_PI * g.x / 20.0)};
+    return c;
+  });
+  std::vector<SphereState> s{sphere_at(9.5, 8.2, 7.7, 3.5), sphere_at(13.9, 8.0, 8.1, 2.5),
+                             sphere_at(0.3, 15.4, 0.2, 3.0)};
+  s[0].v[1] = 0.01;
+  s[1].omega[2] = 0.01;
+  s[2].v[0] = -0.02;
+  DirectForcing df(*fluid);
+  df.set_particles(s);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  LiquidStepper st(*fluid, h);
+  auto momentum = [&]() {
+    std::array<double, 3> m{0, 0, 0};
+    for (const Block &b : fluid->blocks()) {
+      const Int3 e = b.extent();
+      for (int z = 0; z < e.z; ++z)
+        for (int y = 0; y < e.y; ++y)
+          for (int x = 0; x < e.x; ++x)
+            for (int i = 0; i < d3q19::kQ; ++i) {
+              const double f = b.f(i, b.index(x, y, z));
+              m[0] += d3q19::kCx[i] * f;
+              m[1] += d3q19::kCy[i] * f;
+              m[2] += d3q19::kCz[i] * f;
+            }
+    }
+    return m;
+  };
+  for (int step = 0; step < 4; ++step) {
+    const auto m0 = momentum();
+    st.step();
+    const auto m1 = momentum();
+    double fsum[3] = {0, 0, 0}, fmax = 0.0;
+    for (const SphereLoad &l : df.loads())
+      for (int d = 0; d < 3; ++d) {
+        fsum[d] += l.force[d];
+        fmax = std::max(fmax, std::abs(l.force[d]));
+      }
+    ASSERT_GT(fmax, 1e-4);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(m1[d] - m0[d], -fsum[d], 1e-12) << "step " << step << " axis " << d;
+  }
+  EXPECT_EQ(df.stats().particles_outside_liquid, 0);
+  EXPECT_EQ(df.stats().nodes_skipped, 0);
+}
+
+// Direct forcing near the surface: gas nodes are skipped, interface nodes weighted by fill and
+// the particle is flagged.
+TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
+{
+  FluidParams p;
+  auto fluid = Fluid::make_local(box(12, 12, 12, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  fluid->initialize([](Int3 g) {
+    CellInit c;
+    c.type = g.z < 6 ? kLiquid : (g.z == 6 ? kInterface : kGas);
+    c.fill = 0.5;
+    c.u = {0.01, 0.0, 0.0};
+    return c;
+  });
+  std::vector<SphereState> s{sphere_at(6.0, 6.0, 6.0, 1.5), sphere_at(6.0, 6.0, 2.0, 1.5)};
+  DirectForcing df(*fluid);
+  df.set_particles(s);
+  df.before_stream(*fluid);
+  // Nodes |r| < 1.5 around (6,6,6): 19 nodes (offsets with r^2 <= 2): 5 in z=5 (liquid),
+  // 9 in z=6 (interface, fill 1/2), 5 in z=7 (gas).
+  EXPECT_EQ(df.outside_liquid()[0], 1);
+  EXPECT_EQ(df.outside_liquid()[1], 0);
+  EXPECT_EQ(df.stats().particles_outside_liquid, 1);
+  EXPECT_EQ(df.stats().nodes_interface, 9);
+  EXPECT_EQ(df.stats().nodes_skipped, 5);
+  // Fluid moves at 0.01 in x, particle at rest: F_x = sum w rho u = (5 + 9/2) * 0.01.
+  EXPECT_NEAR(df.loads()[0].force[0], 9.5 * 0.01, 1e-12);
+  EXPECT_NEAR(df.loads()[1].force[0], 19 * 0.01, 1e-12);
+}
+
+}    // namespace
+}    // namespace lbfs::test
