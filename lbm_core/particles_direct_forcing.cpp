@@ -90,9 +90,12 @@ void DirectForcing::before_stream(Fluid &fluid)
                     outside_[k] = 1;
                     continue;
                   }
+                  // Pre-collision state of the coming step: pull the post-collision PDFs as
+                  // stream_collide will (links from solids and gas approximated by bounce-back).
                   double rho = 0.0, j[3] = {0, 0, 0};
                   for (int i = 0; i < kQ; ++i) {
-                    const double v = a[i * n + c];
+                    const std::size_t src = c - b.neighbour_offset(i);
+                    const double v = is_fluid(b.type(src)) ? a[i * n + src] : a[opposite(i) * n + c];
                     rho += v;
                     j[0] += kCx[i] * v;
                     j[1] += kCy[i] * v;
@@ -103,8 +106,7 @@ void DirectForcing::before_stream(Fluid &fluid)
                   cross(p.omega, r, wr);
                   Entry en{c, {0, 0, 0}};
                   for (int d = 0; d < 3; ++d) {
-                    const double fprev = g[d] * wg + b.node_force[d * n + c];
-                    const double uf = (j[d] - 0.5 * fprev) / rho;
+                    const double uf = (j[d] + 0.5 * g[d] * wg) / rho;    // u of the collision, no DF
                     en.f[d] = w * rho * (uf - p.v[d] - wr[d]);
                     load.force[d] += en.f[d];
                   }

@@ -12,9 +12,13 @@
 // Particles with at least one skipped or interface node are flagged (outside_liquid()) and
 // counted in stats().particles_outside_liquid, so the caller can report them.
 //
-// u_f is the physical velocity of the node's last collision, (sum f c - F/2)/rho from the
-// post-collision PDFs, with F the total Guo force of that collision (rho0 g, times phi in
-// interface cells, plus the previous node force).
+// u_f is the velocity the coming collision would see without the particle: the node's
+// pre-collision moments, pulled from the neighbours' post-collision PDFs exactly as stream_collide
+// will pull them (links from solid or gas approximated by bounce-back), plus the gravity F/2
+// shift. The collision then sees (u_f + u_p)/2 and the node's post-collision momentum is
+// rho u_p (dead-beat for every mode). Using instead the previous step's post-collision velocity
+// (one step lag) is unstable: a streaming mode that reverses momentum grows by ~-2 per step
+// (measured: a fixed sphere blew up within 20 steps).
 //
 // Use as StepHooks::before_stream (after MovingSpheres::before_stream when both are used).
 // Only interior nodes of each block contribute, so the caller sums loads() over processes.

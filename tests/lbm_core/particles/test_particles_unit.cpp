@@ -222,8 +222,10 @@ TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
   EXPECT_EQ(df.stats().particles_outside_liquid, 1);
   EXPECT_EQ(df.stats().nodes_interface, 9);
   EXPECT_EQ(df.stats().nodes_skipped, 5);
-  // Fluid moves at 0.01 in x, particle at rest: F_x = sum w rho u = (5 + 9/2) * 0.01.
-  EXPECT_NEAR(df.loads()[0].force[0], 9.5 * 0.01, 1e-12);
+  // Fluid moves at u = 0.01 in x, particle at rest: F_x = sum w rho u_f. Liquid nodes see u_f = u.
+  // Interface nodes pull their two x-links from the gas above by bounce-back, which changes
+  // j_x by 2 * (-6 w u) = -u/3 (rho unchanged): u_f = 2u/3. F_x = 5 u + 9 * (1/2) * (2/3) u.
+  EXPECT_NEAR(df.loads()[0].force[0], (5.0 + 3.0) * 0.01, 1e-12);
   EXPECT_NEAR(df.loads()[1].force[0], 19 * 0.01, 1e-12);
 }
 
