@@ -519,8 +519,8 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
                         "was built (balance or processors?); the lattice cannot follow");
   }
 
+  const double body = max_body_speed() / u_scale_;    // collective: all ranks
   if (!units_printed_ && comm->me == 0) {
-    const double body = max_body_speed() / u_scale_;
     utils::logmesg(lmp,
                    "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
                    "  dx = {:.6g}, dt_LB = {:.6g} ({} substep(s) per MD step), density = {:.6g}\n"
@@ -533,7 +533,7 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
                    g_lat_[2], mu_, rho_gas_, body, body * std::sqrt(3.0));
   }
   units_printed_ = true;
-  check_body_speed(max_body_speed() / u_scale_, true);
+  check_body_speed(body, true);
 
   // Diagnostics of the current state (a continued run shows the last step's values).
   if (lb_steps_ == 0) {
