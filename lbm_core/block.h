@@ -12,6 +12,10 @@
 
 namespace lbfs {
 
+// Blocks smaller than this run their sweeps on one thread: thread start-up and barriers cost
+// more than the work (and hurt badly on a loaded machine).
+constexpr std::size_t kOmpMinCells = 1u << 15;
+
 class Block {
  public:
   // offset: global index of the first interior cell; extent: interior cells per axis.

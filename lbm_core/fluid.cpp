@@ -80,7 +80,15 @@ void Fluid::initialize(const std::function<CellInit(Int3)> &init)
             throw Error("lbfs::Fluid::initialize: interface fill level must lie in [0, 1]");
           b.set_type(c, ci.type);
           const double rho = is_fluid(ci.type) ? ci.rho : 0.0;
-          for (int i = 0; i < kQ; ++i) b.f(i, c) = is_fluid(ci.type) ? feq(i, rho, ci.u[0], ci.u[1], ci.u[2]) : 0.0;
+          // The stored PDFs are post-collision: their momentum is rho u + F/2. Starting from
+          // f^eq alone would kick every cell by -F/(2 rho) and ring the acoustic modes.
+          const double wf = params_.gravity_weight(ci.type == kInterface, ci.fill);
+          double half_f[3];
+          for (int d = 0; d < 3; ++d) half_f[d] = 0.5 * params_.rho0 * params_.gravity[d] * wf;
+          for (int i = 0; i < kQ; ++i)
+            b.f(i, c) = is_fluid(ci.type) ? feq(i, rho, ci.u[0], ci.u[1], ci.u[2]) +
+                                                3.0 * kW[i] * (kCx[i] * half_f[0] + kCy[i] * half_f[1] + kCz[i] * half_f[2])
+                                          : 0.0;
           b.fill[c] = ci.type == kLiquid ? 1.0 : (ci.type == kInterface ? ci.fill : 0.0);
           b.mass[c] = b.fill[c] * rho;
           for (int k = 0; k < 4; ++k) b.macro[k * n + c] = 0.0;
@@ -180,7 +188,7 @@ CellSample Fluid::sample(const Block &b, std::size_t c) const
   s.rho = r;
   s.fill = b.fill[c];
   s.mass = s.type == kLiquid ? r : b.mass[c];
-  const double wf = s.type == kInterface ? std::min(std::max(s.fill, 0.0), 1.0) : 1.0;
+  const double wf = params_.gravity_weight(s.type == kInterface, s.fill);
   for (int d = 0; d < 3; ++d) {
     // The stored PDFs are post-collision: their momentum is rho u + F/2.
     double F = params_.rho0 * params_.gravity[d] * wf;
@@ -217,7 +225,7 @@ double Fluid::total_mass()
   for (const Block &b : blocks()) {
     const Int3 e = b.extent();
     double mb = 0.0;
-#pragma omp parallel for collapse(2) reduction(+ : mb)
+#pragma omp parallel for collapse(2) reduction(+ : mb) if (b.ncells() > kOmpMinCells)
     for (int z = 0; z < e.z; ++z)
       for (int y = 0; y < e.y; ++y)
         for (int x = 0; x < e.x; ++x) {

@@ -22,12 +22,21 @@ struct FluidParams {
   double tau = 0.6;                    // BGK / TRT symmetric relaxation time, nu = (tau - 1/2)/3
   Collision collision = Collision::kTrt;
   double trt_magic = 0.25;             // Lambda of TRT; 1/4 puts bounce-back walls half-way
-  Vec3 gravity{0.0, 0.0, 0.0};         // body force density rho0*g (times phi in interface cells)
+  Vec3 gravity{0.0, 0.0, 0.0};         // body force density rho0*g in liquid and interface cells
+  // Koerner's weighting of gravity by the fill level in interface cells. Off by default: the
+  // PDFs of an interface cell carry the full cell momentum, so only the unweighted force makes
+  // every cell accelerate at g (free fall exact); on, the hydrostatic pressure follows the fill
+  // level continuously (bottom force rho0 g (h + phi) instead of rho0 g (h + 1)).
+  bool fill_weighted_gravity = false;
   double rho0 = 1.0;                   // reference liquid density
   double rho_gas = 1.0;                // atmosphere density for gas-side reconstruction
   double max_velocity = 0.25;          // |u| above this stops the run (Mach ~ 0.43)
   void validate() const;               // throws lbfs::Error naming the bad parameter
   double viscosity() const { return (tau - 0.5) / 3.0; }
+  double gravity_weight(bool interface, double fill) const
+  {
+    return interface && fill_weighted_gravity ? (fill < 0.0 ? 0.0 : (fill > 1.0 ? 1.0 : fill)) : 1.0;
+  }
 };
 
 // What a cell starts as. fill is used for interface cells only (mass = fill * rho).

@@ -42,7 +42,7 @@ inline double excess_weight(std::uint16_t fx, const double n[3], int i)
 template <class Fn> void for_interior(Block &b, Fn fn)
 {
   const Int3 e = b.extent();
-#pragma omp parallel for collapse(2) schedule(static)
+#pragma omp parallel for collapse(2) schedule(static) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
       const std::size_t base = b.index(0, y, z);
@@ -139,7 +139,12 @@ void FreeSurfaceStepper::close_layer(Block &b)
     }
     rho /= cnt;
     for (double &v : u) v /= cnt;
-    for (int i = 0; i < kQ; ++i) f[i * n + c] = feq(i, rho, u[0], u[1], u[2]);
+    // Post-collision state of a cell moving with u: momentum rho u + F/2 (as in initialize).
+    const FluidParams &fp = fluid_.params();
+    const double wf = 0.5 * fp.rho0 * fp.gravity_weight(true, 0.0);
+    for (int i = 0; i < kQ; ++i)
+      f[i * n + c] = feq(i, rho, u[0], u[1], u[2]) +
+                     3.0 * kW[i] * wf * (kCx[i] * fp.gravity[0] + kCy[i] * fp.gravity[1] + kCz[i] * fp.gravity[2]);
     b.macro[c] = rho;
     for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
   });
@@ -152,7 +157,7 @@ double FreeSurfaceStepper::compute_excess(Block &b)
   const std::size_t n = b.ncells();
   double pooled = 0.0;
   const Int3 e = b.extent();
-#pragma omp parallel for collapse(2) schedule(static) reduction(+ : pooled)
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : pooled) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {
@@ -208,7 +213,7 @@ long long FreeSurfaceStepper::apply_conversions(Block &b)
   long long conv = 0;
   const double *f = b.pdf();
   const Int3 e = b.extent();
-#pragma omp parallel for collapse(2) schedule(static) reduction(+ : conv)
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : conv) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {

@@ -29,7 +29,6 @@ inline void collide(double *f, double rho, double ux, double uy, double uz, doub
   const double uu = ux * ux + uy * uy + uz * uz;
   const double uf = ux * fx + uy * fy + uz * fz;
   const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
-  f[0] += wp * (kW[0] * rho * (1.0 - 1.5 * uu) - f[0]) - kp * kW[0] * 3.0 * uf;
 #pragma GCC unroll 9
   for (int k = 1; k < kQ; k += 2) {
     const double cu = kCx[k] * ux + kCy[k] * uy + kCz[k] * uz;
@@ -43,6 +42,13 @@ inline void collide(double *f, double rho, double ux, double uy, double uz, doub
     f[k] += dp + dm;
     f[k + 1] += dp - dm;
   }
+  // The rest population closes the mass balance: collision conserves rho exactly in exact
+  // arithmetic; taking f0 = rho - sum(others) keeps the rounding of a steady state from
+  // adding up step after step (it otherwise drifts ~1e-16 relative per step).
+  double others = 0.0;
+#pragma GCC unroll 18
+  for (int k = 1; k < kQ; ++k) others += f[k];
+  f[0] = rho - others;
 }
 
 // Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
@@ -260,7 +266,7 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     j[1] += kCy[i] * f[i];
     j[2] += kCz[i] * f[i];
   }
-  const double wf = iface ? std::clamp(phi, 0.0, 1.0) : 1.0;    // Koerner: force times fill
+  const double wf = iface && p.fill_weighted_gravity ? std::clamp(phi, 0.0, 1.0) : 1.0;
   double F[3] = {p.force[0] * wf, p.force[1] * wf, p.force[2] * wf};
   if (!b.node_force.empty())
     for (int d = 0; d < 3; ++d) F[d] += b.node_force[d * n + c];
@@ -295,7 +301,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   double *out = b.pdf_next();
   // Rows (including ghost rows) made only of plain liquid cells.
   std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
     const std::uint16_t *fl = b.flags.data() + static_cast<std::size_t>(r) * se.x;
     bool all = true;
@@ -309,7 +315,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   long long nif = 0;
   bool bad = false;
 #pragma omp parallel for collapse(2) schedule(static) reduction(+ : lm, im, nif, ff[:18], of[:3]) \
-    reduction(max : um) reduction(|| : bad)
+    reduction(max : um) reduction(|| : bad) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
       bool fast = true;
@@ -354,7 +360,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
 void mark_interface_neighbourhood(Block &b)
 {
   const Int3 e = b.extent();
-#pragma omp parallel for collapse(2) schedule(static)
+#pragma omp parallel for collapse(2) schedule(static) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {

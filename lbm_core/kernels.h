@@ -13,6 +13,7 @@ struct KernelParams {
   double force[3] = {0, 0, 0}; // rho0 * g
   double rho_gas = 1.0;
   bool thurey_exchange = true; // modified mass exchange for lonely interface cells
+  bool fill_weighted_gravity = false;
 };
 
 struct KernelStats {

@@ -15,6 +15,7 @@ KernelParams make_kernel_params(const FluidParams &p, bool thurey)
   for (int d = 0; d < 3; ++d) k.force[d] = p.rho0 * p.gravity[d];
   k.rho_gas = p.rho_gas;
   k.thurey_exchange = thurey;
+  k.fill_weighted_gravity = p.fill_weighted_gravity;
   return k;
 }
 

@@ -131,8 +131,8 @@ TEST(ShearWave, ViscosityMatchesTau)
 TEST(FreeSlip, ChannelAcceleratesWithoutDrag)
 {
   // Free-slip walls exert no shear: a body force accelerates the whole channel uniformly,
-  // u = g t exactly (momentum conservation), with no profile. The velocity of the Guo scheme is
-  // the one at the collision of the last step, centred at t = N - 1/2.
+  // u = g t exactly (momentum conservation), with no profile (the start carries the F/2 of the
+  // Guo scheme, so the sampled velocity after N steps is g N).
   FluidParams p;
   p.tau = 0.8;
   p.gravity = {1e-5, 0.0, 0.0};
@@ -142,7 +142,7 @@ TEST(FreeSlip, ChannelAcceleratesWithoutDrag)
   const int steps = 500;
   for (int s = 0; s < steps; ++s) stepper.step();
   for (int y = 0; y < 6; ++y)
-    for (int z = 0; z < 8; ++z) EXPECT_NEAR(fluid->sample({1, y, z}).u[0], 1e-5 * (steps - 0.5), 1e-12);
+    for (int z = 0; z < 8; ++z) EXPECT_NEAR(fluid->sample({1, y, z}).u[0], 1e-5 * steps, 1e-12);
   // The walls take no tangential force; normal forces vanish at rest pressure (gauge rho_gas=1).
   EXPECT_NEAR(stepper.stats().wall_force[kZm][0], 0.0, 1e-13);
 }
