@@ -1,15 +1,18 @@
 # Particle coupling of lbm_core (moving bounce-back spheres, direct forcing).
 # Default set: labels lbm_core;particles. Slow validation: lbm_core;particles;long.
+# (A ';' list does not survive gtest_discover_tests' PROPERTIES, so the common labels are set on
+# the directory and only `long` per executable.)
+set_property(DIRECTORY APPEND PROPERTY LABELS lbm_core particles)
 add_executable(lbm_core_particles_tests test_particles_unit.cpp test_particles_flow.cpp)
 target_include_directories(lbm_core_particles_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(lbm_core_particles_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 # One OpenMP thread: on the shared 2-core CI/dev machine spinning OpenMP barriers made these
 # small boxes ~8x slower with 2 threads; the tests check physics, not threading.
-gtest_discover_tests(lbm_core_particles_tests PROPERTIES LABELS "lbm_core;particles"
+gtest_discover_tests(lbm_core_particles_tests PROPERTIES
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 
 add_executable(lbm_core_particles_long_tests test_particles_long.cpp)
 target_include_directories(lbm_core_particles_long_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(lbm_core_particles_long_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
-gtest_discover_tests(lbm_core_particles_long_tests PROPERTIES LABELS "lbm_core;particles;long"
+gtest_discover_tests(lbm_core_particles_long_tests PROPERTIES LABELS long
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
