@@ -23,11 +23,13 @@ struct FluidParams {
   Collision collision = Collision::kTrt;
   double trt_magic = 0.25;             // Lambda of TRT; 1/4 puts bounce-back walls half-way
   Vec3 gravity{0.0, 0.0, 0.0};         // body force density rho0*g in liquid and interface cells
-  // Koerner's weighting of gravity by the fill level in interface cells. Off by default: the
-  // PDFs of an interface cell carry the full cell momentum, so only the unweighted force makes
-  // every cell accelerate at g (free fall exact); on, the hydrostatic pressure follows the fill
-  // level continuously (bottom force rho0 g (h + phi) instead of rho0 g (h + 1)).
-  bool fill_weighted_gravity = false;
+  // Koerner's weighting of gravity by the fill level in interface cells (default). It makes the
+  // statics exact: hydrostatic pressure follows the fill level (bottom force rho0 g (h + phi)),
+  // Archimedes forces on bodies piercing the surface are right. Its cost: the PDFs of an
+  // interface cell carry the full cell momentum, so thin liquid (a small drop) accelerates
+  // below g (R = 10 drop: see docs/lbm_core.md). Off: every fluid cell feels rho0 g, free fall
+  // is exact, but the pressure level ignores phi (bottom force rho0 g (h + 1)).
+  bool fill_weighted_gravity = true;
   double rho0 = 1.0;                   // reference liquid density
   double rho_gas = 1.0;                // atmosphere density for gas-side reconstruction
   double max_velocity = 0.25;          // |u| above this stops the run (Mach ~ 0.43)

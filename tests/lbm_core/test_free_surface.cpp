@@ -149,10 +149,11 @@ TEST(FallingDrop, FreeFallInVacuum)
   // z_c = z0 - g t^2 / 2 (the start carries the Guo F/2, so the discrete fall is exactly that).
   // Tolerance 1 % of the fall distance (fluid.md) once it has fallen 2 cells; the surface
   // layer's share of the error falls as 1/R (1.1 % at R = 6, 0.4 % at R = 10).
-  const double g = 4e-5, r0 = 10.0;
+  const double g = 4e-5, r0 = 10.0;  // full gravity in interface cells, see FluidParams
   FluidParams p;
   p.tau = 0.6;
   p.gravity = {0.0, 0.0, -g};
+  p.fill_weighted_gravity = false;    // Koerner's weighting under-accelerates thin liquid
   const int n = 28, nz = 50;
   const double zc0 = 36.0, mid = 0.5 * (n - 1);
   auto fluid = Fluid::make_local(box(n, n, nz, FaceType::kNoSlip, FaceType::kNoSlip, FaceType::kNoSlip), p);
