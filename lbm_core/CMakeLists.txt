@@ -7,6 +7,7 @@ add_library(lbm_core STATIC
   stepper_common.cpp
   liquid_stepper.cpp
   free_surface_stepper.cpp
+  vtk_writer.cpp
   particles_moving_spheres.cpp
   particles_direct_forcing.cpp
 )

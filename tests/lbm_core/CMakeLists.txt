@@ -5,7 +5,7 @@ include(GoogleTest)
 add_executable(lbm_core_tests
   test_single_phase.cpp
   test_free_surface.cpp
-  #test_halo_vtk.cpp
+  test_halo_vtk.cpp
 )
 target_link_libraries(lbm_core_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_tests PROPERTIES LABELS lbm_core DISCOVERY_TIMEOUT 60)
