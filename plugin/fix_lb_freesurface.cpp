@@ -11,6 +11,8 @@
 
 #include "lbm_core/fluid.h"
 #include "lbm_core/free_surface_stepper.h"
+#include "lbm_core/particles_direct_forcing.h"
+#include "lbm_core/particles_moving_spheres.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -22,9 +24,12 @@
 #include "region.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
+#include <unordered_map>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -50,6 +55,7 @@ constexpr int kOutMass = 24;
 constexpr int kOutInterface = 25;
 constexpr int kOutMaxSpeed = 26;
 constexpr int kOutBodySpeed = 27;
+constexpr int kOutOutside = 28;
 
 }    // namespace
 
@@ -60,6 +66,14 @@ struct FixLBFSFreeSurface::Impl {
   lbfs::FluidParams params;
   std::unique_ptr<lbfs::Fluid> fluid;
   std::unique_ptr<lbfs::FreeSurfaceStepper> stepper;
+  std::unique_ptr<lbfs::MovingSpheres> impactor;       // bounceback_group
+  std::unique_ptr<lbfs::DirectForcing> suspension;     // coupled_group
+  // Bounce-back bodies: all of them on every rank, sorted by tag (index = identity).
+  std::vector<tagint> bb_tags;
+  std::vector<lbfs::SphereState> bb_states;
+  // Direct forcing: one copy per tag among this rank's owned + ghost atoms, and its atom index.
+  std::vector<lbfs::SphereState> df_states;
+  std::vector<int> df_index;
 };
 
 /* ---------------------------------------------------------------------- */
@@ -365,8 +379,26 @@ void FixLBFSFreeSurface::init()
     if (!atom->sphere_flag)
       error->all(FLERR, "Fix lb/freesurface: coupled_group/bounceback_group need atom_style "
                         "sphere (radius, omega, torque)");
-    error->all(FLERR, "Fix lb/freesurface: coupled_group/bounceback_group are not available "
-                      "yet: lbm_core's particle coupling has not landed in this build");
+    coupled_bit_ = coupled_group_.empty() ? 0 : group->bitmask[group->find(coupled_group_)];
+    bb_bit_ = bb_group_.empty() ? 0 : group->bitmask[group->find(bb_group_)];
+    // An atom in both groups would be coupled twice.
+    int both = 0, any = 0;
+    double rmax = 0.0, rall = 0.0;
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if ((atom->mask[i] & coupled_bit_) && (atom->mask[i] & bb_bit_)) both = 1;
+      if (atom->mask[i] & coupled_bit_) rmax = std::max(rmax, atom->radius[i]);
+    }
+    MPI_Allreduce(&both, &any, 1, MPI_INT, MPI_MAX, world);
+    MPI_Allreduce(&rmax, &rall, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (any)
+      error->all(FLERR, "Fix lb/freesurface: an atom belongs to both coupled_group and "
+                        "bounceback_group");
+    // Direct forcing sums each rank's nodes onto local and ghost atoms, then reverse-
+    // communicates: every particle reaching into a sub-domain must be a ghost there.
+    if (coupled_bit_ && comm->nprocs > 1 && comm->get_comm_cutoff() < rall + dx_)
+      error->all(FLERR, "Fix lb/freesurface: the ghost cutoff {} is shorter than the largest "
+                        "coupled_group radius + dx = {}; use comm_modify cutoff", 
+                 comm->get_comm_cutoff(), rall + dx_);
   }
 }
 
@@ -494,7 +526,21 @@ void FixLBFSFreeSurface::build_lattice()
     }
   }
   try {
-    m.stepper = std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid);
+    lbfs::StepHooks hooks;
+    if (bb_bit_) m.impactor = std::make_unique<lbfs::MovingSpheres>(*m.fluid);
+    if (coupled_bit_) m.suspension = std::make_unique<lbfs::DirectForcing>(*m.fluid);
+    gather_bodies();
+    if (m.impactor) {
+      m.impactor->set_spheres(m.bb_states);
+      m.impactor->place(*m.fluid);    // initial voxelisation, before the stepper measures mass
+    }
+    Impl *pm = &m;
+    hooks.before_stream = [pm](lbfs::Fluid &f) {
+      if (pm->impactor) pm->impactor->before_stream(f);    // first: it changes cell types
+      if (pm->suspension) pm->suspension->before_stream(f);
+    };
+    m.stepper = std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{},
+                                                           hooks);
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
@@ -548,6 +594,15 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     outputs_[kOutInterface] = static_cast<double>(impl_->fluid->halo().sum(nif));
   }
 
+  // Suspended particles must start inside the liquid (their centre cell liquid).
+  if (coupled_bit_ && lb_steps_ == 0) {
+    const int n = count_outside_liquid();
+    if (n > 0)
+      error->all(FLERR, "Fix lb/freesurface: {} coupled_group particle(s) start outside the "
+                        "liquid (centre cell not liquid); place suspended particles inside the "
+                        "initial liquid", n);
+  }
+
   // Hydrodynamic forces of the last step act again in the first half-kick of this run, as
   // they would have in an uninterrupted run.
   double **f = atom->f;
@@ -578,10 +633,16 @@ void FixLBFSFreeSurface::post_force(int /*vflag*/)
 void FixLBFSFreeSurface::advance_fluid()
 {
   Impl &m = *impl_;
+  gather_bodies();
+  const std::size_t nbb = m.bb_states.size(), ndf = m.df_states.size();
+  std::vector<double> bb_load(6 * nbb, 0.0), df_load(6 * ndf, 0.0);
   double wall[18] = {0.0};
   double umax = 0.0;
+  long long outside = 0;
   for (int s = 0; s < substeps_; ++s) {
     try {
+      if (m.impactor) m.impactor->set_spheres(m.bb_states);
+      if (m.suspension) m.suspension->set_particles(m.df_states);
       m.stepper->step();
     } catch (lbfs::UnstableError &e) {
       error->one(FLERR, "Fix lb/freesurface: the fluid became unstable at LB step {} "
@@ -594,13 +655,195 @@ void FixLBFSFreeSurface::advance_fluid()
     for (int f = 0; f < 6; ++f)
       for (int k = 0; k < 3; ++k) wall[3 * f + k] += st.wall_force[f][k];
     umax = std::max(umax, st.max_velocity);
+    if (m.impactor) {
+      const auto &ld = m.impactor->loads();
+      for (std::size_t b = 0; b < nbb; ++b)
+        for (int k = 0; k < 3; ++k) {
+          bb_load[6 * b + k] += ld[b].force[k];
+          bb_load[6 * b + 3 + k] += ld[b].torque[k];
+        }
+    }
+    if (m.suspension) {
+      const auto &ld = m.suspension->loads();
+      for (std::size_t p = 0; p < ndf; ++p)
+        for (int k = 0; k < 3; ++k) {
+          df_load[6 * p + k] += ld[p].force[k];
+          df_load[6 * p + 3 + k] += ld[p].torque[k];
+        }
+      outside = std::max(outside, m.suspension->stats().particles_outside_liquid);
+    }
   }
+
+  // Per-atom hydrodynamic force/torque (mean over the substeps, LAMMPS units).
+  const double fs = f_scale_ / substeps_, ts = f_scale_ * dx_ / substeps_;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i)
+    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+
+  // Bounce-back bodies: every rank holds every body; sum the ranks' link sums.
+  for (int k = 0; k < 6; ++k) outputs_[kOutBodyForce + k] = 0.0;
+  if (nbb) {
+    std::vector<double> total(6 * nbb, 0.0);
+    MPI_Allreduce(bb_load.data(), total.data(), static_cast<int>(6 * nbb), MPI_DOUBLE, MPI_SUM,
+                  world);
+    for (std::size_t b = 0; b < nbb; ++b)
+      for (int k = 0; k < 3; ++k) {
+        outputs_[kOutBodyForce + k] += total[6 * b + k] * fs;
+        outputs_[kOutBodyTorque + k] += total[6 * b + 3 + k] * ts;
+      }
+    // The owner of each body (no atom map needed: bb_tags is sorted).
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (!(atom->mask[i] & bb_bit_)) continue;
+      const auto it = std::lower_bound(m.bb_tags.begin(), m.bb_tags.end(), atom->tag[i]);
+      const std::size_t b = static_cast<std::size_t>(it - m.bb_tags.begin());
+      for (int k = 0; k < 3; ++k) {
+        hforce_[i][k] = total[6 * b + k] * fs;
+        hforce_[i][3 + k] = total[6 * b + 3 + k] * ts;
+      }
+    }
+  }
+
+  // Direct forcing: this rank's nodes on owned and ghost copies, ghosts reverse-communicated.
+  long long out_all = outside;
+  if (coupled_bit_) {
+    for (std::size_t p = 0; p < ndf; ++p) {
+      const int i = m.df_index[p];
+      for (int k = 0; k < 3; ++k) {
+        hforce_[i][k] = df_load[6 * p + k] * fs;
+        hforce_[i][3 + k] = df_load[6 * p + 3 + k] * ts;
+      }
+    }
+    comm->reverse_comm_fix(this, 6);
+    MPI_Allreduce(&outside, &out_all, 1, MPI_LONG_LONG, MPI_SUM, world);
+  }
+  outputs_[kOutOutside] = static_cast<double>(out_all);
+
+  double **f = atom->f;
+  double **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i) {
+    for (int k = 0; k < 3; ++k) f[i][k] += hforce_[i][k];
+    if (torque)
+      for (int k = 0; k < 3; ++k) torque[i][k] += hforce_[i][3 + k];
+  }
+
   const lbfs::StepStats &st = m.stepper->stats();
   // Wall forces: mean over the substeps of this MD step, in LAMMPS force units.
   for (int k = 0; k < 18; ++k) outputs_[kOutWallForce + k] = wall[k] / substeps_ * f_scale_;
   outputs_[kOutMass] = st.mass * m_scale_;
   outputs_[kOutInterface] = static_cast<double>(st.n_interface);
   outputs_[kOutMaxSpeed] = umax;
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS atoms -> lattice spheres: x_lat = (x - boxlo)/dx - 1/2 (node of cell i at i),
+   v_lat = v dt_lb/dx, omega_lat = omega dt_lb, radius_lat = radius/dx
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::gather_bodies()
+{
+  Impl &m = *impl_;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const double *blo = domain->boxlo;
+  auto to_lattice = [&](int i) {
+    lbfs::SphereState s;
+    for (int k = 0; k < 3; ++k) {
+      s.x[k] = (x[i][k] - blo[k]) / dx_ - 0.5;
+      s.v[k] = v[i][k] / u_scale_;
+      s.omega[k] = omega ? omega[i][k] * dt_lb_ : 0.0;
+    }
+    s.radius = radius[i] / dx_;
+    return s;
+  };
+
+  if (bb_bit_) {
+    constexpr int kRec = 11;    // tag, x3, v3, omega3, radius
+    std::vector<double> mine;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (mask[i] & bb_bit_) {
+        const lbfs::SphereState s = to_lattice(i);
+        mine.push_back(static_cast<double>(tag[i]));
+        mine.insert(mine.end(), s.x, s.x + 3);
+        mine.insert(mine.end(), s.v, s.v + 3);
+        mine.insert(mine.end(), s.omega, s.omega + 3);
+        mine.push_back(s.radius);
+      }
+    const int n = static_cast<int>(mine.size());
+    std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+    int total = 0;
+    for (int p = 0; p < comm->nprocs; ++p) {
+      displs[p] = total;
+      total += counts[p];
+    }
+    std::vector<double> all(total);
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                   MPI_DOUBLE, world);
+    std::map<tagint, lbfs::SphereState> bytag;
+    for (int r = 0; r < total / kRec; ++r) {
+      const double *q = &all[static_cast<std::size_t>(r) * kRec];
+      lbfs::SphereState s;
+      for (int k = 0; k < 3; ++k) {
+        s.x[k] = q[1 + k];
+        s.v[k] = q[4 + k];
+        s.omega[k] = q[7 + k];
+      }
+      s.radius = q[10];
+      bytag[static_cast<tagint>(q[0])] = s;
+    }
+    std::vector<tagint> tags;
+    std::vector<lbfs::SphereState> states;
+    for (const auto &kv : bytag) {
+      tags.push_back(kv.first);
+      states.push_back(kv.second);
+    }
+    if (m.impactor && !m.bb_tags.empty() && tags != m.bb_tags)
+      error->all(FLERR, "Fix lb/freesurface: the atoms of bounceback_group {} changed ({} -> {} "
+                        "bodies); the bounce-back bodies must stay the same", bb_group_,
+                 m.bb_tags.size(), tags.size());
+    if (tags.empty())
+      error->all(FLERR, "Fix lb/freesurface: bounceback_group {} holds no atoms", bb_group_);
+    m.bb_tags = tags;
+    m.bb_states = states;
+  }
+
+  m.df_states.clear();
+  m.df_index.clear();
+  if (coupled_bit_) {
+    // One copy per tag: the owned atom if this rank has it, else its first ghost image
+    // (lbm_core voxelises with the minimum image, so further images would count twice).
+    std::unordered_map<tagint, int> seen;
+    const int nall = atom->nlocal + atom->nghost;
+    for (int i = 0; i < nall; ++i) {
+      if (!(mask[i] & coupled_bit_)) continue;
+      if (!seen.emplace(tag[i], i).second) continue;
+      m.df_states.push_back(to_lattice(i));
+      m.df_index.push_back(i);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixLBFSFreeSurface::count_outside_liquid()
+{
+  const lbfs::Fluid &fl = *impl_->fluid;
+  int n = 0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & coupled_bit_)) continue;
+    lbfs::Int3 g;
+    for (int k = 0; k < 3; ++k) {
+      int c = static_cast<int>(std::floor((atom->x[i][k] - domain->boxlo[k]) / dx_));
+      g[k] = std::min(std::max(c, 0), nglobal_[k] - 1);
+    }
+    if (fl.owns(g) && fl.sample(g).type != lbfs::kLiquid) ++n;
+  }
+  int all = 0;
+  MPI_Allreduce(&n, &all, 1, MPI_INT, MPI_SUM, world);
+  return all;
 }
 
 /* ---------------------------------------------------------------------- */

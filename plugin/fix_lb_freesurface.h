@@ -48,7 +48,7 @@ class FixLBFSFreeSurface : public Fix {
   double memory_usage() override;
 
   // Number of entries of the global output vector (documented in docs/fix_lb_freesurface.md).
-  static constexpr int kNumOutputs = 28;
+  static constexpr int kNumOutputs = 29;
 
  private:
   struct Impl;    // lbm_core objects (no lbm_core types in this header)
@@ -99,6 +99,8 @@ class FixLBFSFreeSurface : public Fix {
   void build_lattice();
   void restore_state();
   void advance_fluid();
+  void gather_bodies();
+  int count_outside_liquid();
   double max_body_speed();
   void check_body_speed(double speed_lattice, bool at_setup);
   void write_vtk();
