@@ -133,6 +133,7 @@ int FixLBFSWallSuspension::setmask()
 void FixLBFSWallSuspension::init()
 {
   dt = update->dt;
+  consts = sus::pair_constants(model, 0.0);
   if (!model.lubrication.enabled) return;
   // viscosity: keyword, else the pair style's (which follows the fluid), else the fluid's
   double other = 0.0;
@@ -154,6 +155,7 @@ void FixLBFSWallSuspension::init()
   if (!(mu_f > 0.0))
     error->all(FLERR, "Fix wall/suspension: lubrication needs a viscosity: give 'viscosity "
                       "<mu_f>', use pair granular/suspension with one, or a fix lb/freesurface");
+  consts = sus::pair_constants(model, mu_f);
 }
 
 void FixLBFSWallSuspension::setup(int vflag)
@@ -183,7 +185,7 @@ void FixLBFSWallSuspension::post_force(int vflag)
   double *radius = atom->radius, *rmass = atom->rmass;
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  const double reach = model.reach();
+  const double reach = consts.reach;
 
   double pos[MAXWALL];
   for (int w = 0; w < nwall; w++) {
@@ -200,7 +202,7 @@ void FixLBFSWallSuspension::post_force(int vflag)
       const double h = dist - radius[i];
       double *hist = use_history ? &history[i][w * nhist] : nullptr;
       if (h >= reach) {
-        sus::reset_history(model, hist);
+        sus::reset_history(consts, hist);
         continue;
       }
       sus::Vec3 n;
@@ -211,7 +213,8 @@ void FixLBFSWallSuspension::post_force(int vflag)
       in.v1 = {v[i][0], v[i][1], v[i][2]};
       in.w1 = {omega[i][0], omega[i][1], omega[i][2]};
       in.meff = rmass[i];
-      const sus::PairOutput o = sus::evaluate_wall(model, in, n, h, mu_f, hist, dt, update_history);
+      const sus::PairOutput o = sus::evaluate_wall(consts, sus::wall_geometry(consts.lubrication, in.a1),
+                                                   in, n, h, hist, dt, update_history);
       f[i][0] += o.f1.x;
       f[i][1] += o.f1.y;
       f[i][2] += o.f1.z;

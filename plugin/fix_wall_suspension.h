@@ -41,6 +41,7 @@ class FixLBFSWallSuspension : public Fix {
   int wedge[MAXWALL];                   // 1: at the box face (EDGE), 0: at wcoord
   double wcoord[MAXWALL];
   lbfs::suspension::PairModel model;
+  lbfs::suspension::PairConstants consts;    // model with mu_f, rebuilt in init()
   double mu_f;
   int viscosity_set;
   double viscosity_keyword;

@@ -124,6 +124,8 @@ void PairLBFSGranularSuspension::allocate()
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
   ntp1 = n + 1;
   models.assign(ntp1 * ntp1, sus::PairModel());
+  consts.assign(ntp1 * ntp1, sus::PairConstants());
+  geom.assign(ntp1 * ntp1, sus::PairGeometry());
   maxrad.assign(n + 1, 0.0);
 }
 
@@ -548,6 +550,8 @@ double PairLBFSGranularSuspension::init_one(int i, int j)
     model(i, j) = m;
   }
   model(j, i) = model(i, j);
+  consts[i * ntp1 + j] = consts[j * ntp1 + i] = sus::pair_constants(model(i, j), mu_f);
+  geom[i * ntp1 + j] = geom[j * ntp1 + i] = sus::PairGeometry();    // radii -1: not cached
 
   double radi = maxrad[i], radj = maxrad[j];
   if (radi == 0.0 || radj == 0.0) {
@@ -565,80 +569,115 @@ double PairLBFSGranularSuspension::init_one(int i, int j)
 void PairLBFSGranularSuspension::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (list->inum == 0) return;
+  if (force->newton_pair) {
+    if (evflag)
+      eval<1, 1>();
+    else
+      eval<1, 0>();
+  } else {
+    if (evflag)
+      eval<0, 1>();
+    else
+      eval<0, 0>();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the pair loop: per-type-pair constants from init_one, the radius-dependent lubrication
+   factors cached per type pair (recomputed, by the same function, whenever the radii differ
+   from the cached ones, so the result never depends on the cache), flat copies of the
+   per-atom arrays, forces on i accumulated locally
+------------------------------------------------------------------------- */
+
+template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval()
+{
   const bool update_history = !update->setupflag;
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
-  double *rmass = atom->rmass;
-  int *type = atom->type;
+  const double *const x = atom->x[0];
+  const double *const v = atom->v[0];
+  const double *const omega = atom->omega[0];
+  double *const f = atom->f[0];
+  double *const torque = atom->torque[0];
+  const double *const radius = atom->radius;
+  const double *const rmass = atom->rmass;
+  const int *const type = atom->type;
   const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
+  const int nh = size_history;
 
   const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  int **firsttouch = fix_history->firstflag;
-  double **firsthistory = fix_history->firstvalue;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int **const firstneigh = list->firstneigh;
+  int **const firsttouch = fix_history->firstflag;
+  double **const firsthistory = fix_history->firstvalue;
 
   sus::PairInput in;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    int *touch = firsttouch[i];
-    double *allhistory = firsthistory[i];
-    int *jlist = firstneigh[i];
+    int *const touch = firsttouch[i];
+    double *const allhistory = firsthistory[i];
+    const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    in.a1 = radius[i];
-    in.v1 = {v[i][0], v[i][1], v[i][2]};
-    in.w1 = {omega[i][0], omega[i][1], omega[i][2]};
+    const sus::PairConstants *const crow = &consts[itype * ntp1];
+    sus::PairGeometry *const grow = &geom[itype * ntp1];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double radi = radius[i];
+    in.a1 = radi;
+    in.v1 = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+    in.w1 = {omega[3 * i], omega[3 * i + 1], omega[3 * i + 2]};
+    sus::Vec3 fi, ti;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      double *hist = &allhistory[size_history * jj];
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      double *const hist = &allhistory[nh * jj];
+      const double delx = xi - x[3 * j];
+      const double dely = yi - x[3 * j + 1];
+      const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const sus::PairModel &m = models[itype * ntp1 + jtype];
-      const double radsum = in.a1 + radius[j];
-      const double reach = radsum + m.reach();
+      const sus::PairConstants &c = crow[jtype];
+      const double radj = radius[j];
+      const double reach = radi + radj + c.reach;
       if (rsq >= reach * reach) {
         touch[jj] = 0;
-        sus::reset_history(m, hist);
+        sus::reset_history(c, hist);
         continue;
       }
-      in.a2 = radius[j];
+      sus::PairGeometry &g = grow[jtype];
+      if (g.a1 != radi || g.a2 != radj) g = sus::pair_geometry(c.lubrication, radi, radj);
+      in.a2 = radj;
       in.d = {delx, dely, delz};
-      in.v2 = {v[j][0], v[j][1], v[j][2]};
-      in.w2 = {omega[j][0], omega[j][1], omega[j][2]};
-      in.meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-      const sus::PairOutput o = sus::evaluate_pair(m, in, mu_f, hist, dt, update_history);
+      in.v2 = {v[3 * j], v[3 * j + 1], v[3 * j + 2]};
+      in.w2 = {omega[3 * j], omega[3 * j + 1], omega[3 * j + 2]};
+      // the effective mass enters only the restitution dashpot
+      in.meff = (c.normal.damping == sus::DampingModel::Restitution)
+          ? rmass[i] * rmass[j] / (rmass[i] + rmass[j])
+          : 0.0;
+      const sus::PairOutput o = sus::evaluate_pair(c, g, in, hist, dt, update_history);
       touch[jj] = o.touching ? 1 : 0;
 
-      f[i][0] += o.f1.x;
-      f[i][1] += o.f1.y;
-      f[i][2] += o.f1.z;
-      torque[i][0] += o.t1.x;
-      torque[i][1] += o.t1.y;
-      torque[i][2] += o.t1.z;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= o.f1.x;
-        f[j][1] -= o.f1.y;
-        f[j][2] -= o.f1.z;
-        torque[j][0] += o.t2.x;
-        torque[j][1] += o.t2.y;
-        torque[j][2] += o.t2.z;
+      fi = fi + o.f1;
+      ti = ti + o.t1;
+      if (NEWTON_PAIR || j < nlocal) {
+        f[3 * j] -= o.f1.x;
+        f[3 * j + 1] -= o.f1.y;
+        f[3 * j + 2] -= o.f1.z;
+        torque[3 * j] += o.t2.x;
+        torque[3 * j + 1] += o.t2.y;
+        torque[3 * j + 2] += o.t2.z;
       }
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z, delx, dely,
+      if (EVFLAG)
+        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z, delx, dely,
                      delz);
     }
+    f[3 * i] += fi.x;
+    f[3 * i + 1] += fi.y;
+    f[3 * i + 2] += fi.z;
+    torque[3 * i] += ti.x;
+    torque[3 * i + 1] += ti.y;
+    torque[3 * i + 2] += ti.z;
   }
 }
 
@@ -690,7 +729,9 @@ double PairLBFSGranularSuspension::single(int i, int j, int itype, int jtype, do
       break;
     }
   }
-  const sus::PairOutput o = sus::evaluate_pair(m, in, mu_f, hist, dt, false);
+  const sus::PairConstants &c = consts[itype * ntp1 + jtype];
+  const sus::PairOutput o =
+      sus::evaluate_pair(c, sus::pair_geometry(c.lubrication, in.a1, in.a2), in, hist, dt, false);
   const double r = std::sqrt(rsq);
   const sus::Vec3 n = (1.0 / r) * in.d;
   fforce = sus::dot(o.f1, n) / r;
@@ -771,7 +812,8 @@ void PairLBFSGranularSuspension::reset_dt()
 
 double PairLBFSGranularSuspension::memory_usage()
 {
-  return (double) models.size() * sizeof(sus::PairModel);
+  return (double) models.size() *
+      (sizeof(sus::PairModel) + sizeof(sus::PairConstants) + sizeof(sus::PairGeometry));
 }
 
 double PairLBFSGranularSuspension::atom2cut(int i)

@@ -72,12 +72,17 @@ class PairLBFSGranularSuspension : public Pair {
   std::vector<lbfs::suspension::PairModel> models;    // (ntypes+1)^2, [i*(ntypes+1)+j]
   int ntp1;                                           // ntypes + 1
   std::vector<double> maxrad;                         // largest radius per type
+  // per type pair, built in init_one: radius-independent constants of the model (with mu_f),
+  // and the radius-dependent lubrication factors of the last (a_i, a_j) seen for that pair
+  std::vector<lbfs::suspension::PairConstants> consts;
+  std::vector<lbfs::suspension::PairGeometry> geom;
   class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
   std::string history_id;
 
   lbfs::suspension::PairModel &model(int i, int j) { return models[i * ntp1 + j]; }
   void allocate();
+  template <int NEWTON_PAIR, int EVFLAG> void eval();
 };
 
 }    // namespace LAMMPS_NS

@@ -16,6 +16,15 @@
 #include <cmath>
 #include <cstring>
 
+// The per-pair functions are forced inline into the pair style's loop: called out of line,
+// the 160-byte PairOutput is zeroed and returned through memory on every pair (perf showed
+// that and the store-to-load stalls of its partial copies as a third of the pair time).
+#if defined(__GNUC__)
+#define LBFS_SUSP_INLINE inline __attribute__((always_inline))
+#else
+#define LBFS_SUSP_INLINE inline
+#endif
+
 namespace lbfs::suspension {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -161,7 +170,7 @@ struct TangentialResult {
   bool sliding = false;
 };
 
-inline TangentialResult tangential_force(const TangentialParams &p, double *xi, const Vec3 &n,
+LBFS_SUSP_INLINE TangentialResult tangential_force(const TangentialParams &p, double *xi, const Vec3 &n,
                                          const Vec3 &vt, double fn_abs, double dt, bool update)
 {
   TangentialResult out;
@@ -200,7 +209,7 @@ struct RollingParams {
   double kr = 0.0, gammar = 0.0, mur = 0.0;
 };
 
-inline Vec3 rolling_torque(const RollingParams &p, double *xi, const Vec3 &n, const Vec3 &w1,
+LBFS_SUSP_INLINE Vec3 rolling_torque(const RollingParams &p, double *xi, const Vec3 &n, const Vec3 &w1,
                            const Vec3 &w2, double a_eff, double fn_abs, double dt, bool update)
 {
   if (!p.enabled) return {};
@@ -258,59 +267,148 @@ struct LubricationGapTerms {
   double sn = 0.0, lt = 0.0, lr = 0.0;
 };
 
-inline LubricationGapTerms lubrication_gap_terms(const LubricationParams &p, double ell, double h)
+// Per-model constants of the gap functions, derived once (pair init, fix init) so that the
+// per-pair work is one reciprocal and one logarithm: in the subtracted form, for h < cut_m one
+// has h_c = cut_m (or h_c = h~ = no contribution), so L_m = max(ln cut_m - ln h~, 0) with ln h~
+// shared by the shear and rotation modes, and S_N = ell max(1/h~ - 1/cut_n, 0); both vanish
+// exactly from the cutoff on, so no branch on the cutoffs is needed. The full form uses one
+// ln(ell/h~) for both modes.
+struct LubricationConstants {
+  bool enabled = false, full = false, shift = false, in_contact = true;
+  double delta = 1e-3, cut_n = 0.0, cut_t = 0.0, cut_r = 0.0;
+  double inv_cut_n = 0.0, ln_cut_t = 0.0, ln_cut_r = 0.0;
+  double alpha0 = 0.0;    // pi mu_f prefactor (alpha = alpha0 * abar, or alpha0 * a for a wall)
+  double reach = 0.0;
+};
+
+inline LubricationConstants lubrication_constants(const LubricationParams &p, double mu_f)
+{
+  LubricationConstants c;
+  c.enabled = p.enabled;
+  c.full = (p.form == LubForm::Full);
+  c.shift = (p.reg == LubRegularisation::Shift);
+  c.in_contact = p.in_contact;
+  c.delta = p.delta;
+  c.cut_n = p.cut_n;
+  c.cut_t = p.cut_t;
+  c.cut_r = p.cut_r;
+  c.inv_cut_n = 1.0 / p.cut_n;
+  c.ln_cut_t = std::log(p.cut_t);
+  c.ln_cut_r = std::log(p.cut_r);
+  c.alpha0 = kPi * mu_f * p.prefactor;
+  c.reach = p.reach();
+  return c;
+}
+
+// the one implementation of S_N, L_T, L_R (see above)
+LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms(const LubricationConstants &c, double ell,
+                                                 double h)
 {
   LubricationGapTerms g;
-  if (!p.enabled) return g;
-  if (h <= 0.0 && !p.in_contact) return g;
-  const double ht = (p.reg == LubRegularisation::Max) ? std::max(h, p.delta)
-                                                      : std::max(h, 0.0) + p.delta;
-  if (p.form == LubForm::Subtracted) {
-    // each term is exactly zero from its cutoff on (skip the logarithms there)
-    if (h < p.cut_n) g.sn = ell / ht - ell / std::max(ht, p.cut_n);
-    if (h < p.cut_t) g.lt = std::log(std::max(ht, p.cut_t) / ht);
-    if (h < p.cut_r) g.lr = std::log(std::max(ht, p.cut_r) / ht);
+  if (!c.enabled) return g;
+  if (h <= 0.0 && !c.in_contact) return g;
+  const double ht = c.shift ? std::max(h, 0.0) + c.delta : std::max(h, c.delta);
+  const double inv_ht = 1.0 / ht;
+  if (!c.full) {
+    const double lnht = std::log(ht);
+    g.sn = ell * std::max(inv_ht - c.inv_cut_n, 0.0);
+    g.lt = std::max(c.ln_cut_t - lnht, 0.0);
+    g.lr = std::max(c.ln_cut_r - lnht, 0.0);
   } else {
-    if (h < p.cut_n) g.sn = ell / ht;
-    if (h < p.cut_t) g.lt = std::log(ell / ht);
-    if (h < p.cut_r) g.lr = std::log(ell / ht);
+    const double l = std::log(ell * inv_ht);
+    g.sn = (h < c.cut_n) ? ell * inv_ht : 0.0;
+    g.lt = (h < c.cut_t) ? l : 0.0;
+    g.lr = (h < c.cut_r) ? l : 0.0;
   }
   return g;
+}
+
+inline LubricationGapTerms lubrication_gap_terms(const LubricationParams &p, double ell, double h)
+{
+  return lubrication_gap_terms(lubrication_constants(p, 1.0), ell, h);
+}
+
+// The radius-dependent factors of the resistances (everything but the gap functions), for
+// spheres a1, a2. With s = a1 + a2 every beta/B4 factor is a polynomial over s^4:
+//   4 beta^2/B4 = 4 a1^2 a2^2/s^4,  beta (2 + beta + 2 beta^2)/B4 = a1 a2 (2a1^2 + a1a2 + 2a2^2)/s^4,
+//   beta (4 + beta)/B4 = a1^2 a2 (4a1 + a2)/s^4,  beta (4 beta^2 + beta)/B4 = a1 a2^2 (a1 + 4a2)/s^4,
+//   beta/B4 = a1^3 a2/s^4,  beta^2/B4 = a1^2 a2^2/s^4,  beta^3/B4 = a1 a2^3/s^4.
+// X_A = xa S_N, Y_A = ya L_T, Y_B1 = yb1 L_T, Y_B2 = yb2 L_T, Y_C11 = yc11 L_R, ...
+// Also abar and a_eff, which the contact needs. A pure function of (constants, a1, a2): the
+// pair style caches it per type pair and recomputes it when the radii differ.
+struct PairGeometry {
+  double a1 = -1.0, a2 = -1.0;    // the radii it was computed for
+  double abar = 0.0, aeff = 0.0;
+  double xa = 0.0, ya = 0.0, yb1 = 0.0, yb2 = 0.0, yc11 = 0.0, yc12 = 0.0, yc22 = 0.0;
+};
+
+inline PairGeometry pair_geometry(const LubricationConstants &c, double a1, double a2)
+{
+  PairGeometry g;
+  g.a1 = a1;
+  g.a2 = a2;
+  const double s = a1 + a2;
+  g.abar = 0.5 * s;
+  g.aeff = a1 * a2 / s;
+  const double s2 = s * s;
+  const double q = 1.0 / (s2 * s2);
+  const double alpha = c.alpha0 * g.abar;
+  const double a11 = a1 * a1, a22 = a2 * a2, a12 = a1 * a2;
+  g.xa = 6.0 * alpha * 4.0 * a11 * a22 * q;
+  g.ya = 6.0 * alpha * 8.0 * a12 * (2.0 * a11 + a12 + 2.0 * a22) * q / 15.0;
+  g.yb1 = 4.0 * alpha * g.abar * (-4.0 * a11 * a2 * (4.0 * a1 + a2)) * q / 5.0;
+  g.yb2 = 4.0 * alpha * g.abar * 4.0 * a1 * a22 * (a1 + 4.0 * a2) * q / 5.0;
+  const double cr = 8.0 * alpha * g.abar * g.abar * q / 5.0;
+  g.yc11 = cr * 16.0 * a11 * a12;
+  g.yc12 = cr * 4.0 * a11 * a22;
+  g.yc22 = cr * 16.0 * a12 * a22;
+  return g;
+}
+
+// sphere a against a plane (alpha = pi mu_f a p)
+inline PairGeometry wall_geometry(const LubricationConstants &c, double a)
+{
+  PairGeometry g;
+  g.a1 = a;
+  g.a2 = 0.0;
+  g.abar = a;
+  g.aeff = a;
+  const double alpha = c.alpha0 * a;
+  g.xa = 6.0 * alpha;
+  g.ya = 6.0 * alpha * (8.0 / 15.0);
+  g.yb1 = 4.0 * alpha * a * (-1.0 / 5.0);
+  g.yc11 = 8.0 * alpha * a * a * (2.0 / 5.0);
+  return g;
+}
+
+LBFS_SUSP_INLINE LubricationResistances lubrication_resistances(const PairGeometry &geo,
+                                                      const LubricationGapTerms &g)
+{
+  LubricationResistances r;
+  r.XA = geo.xa * g.sn;
+  r.YA = geo.ya * g.lt;
+  r.YB1 = geo.yb1 * g.lt;
+  r.YB2 = geo.yb2 * g.lt;
+  r.YC11 = geo.yc11 * g.lr;
+  r.YC12 = r.YC21 = geo.yc12 * g.lr;
+  r.YC22 = geo.yc22 * g.lr;
+  return r;
 }
 
 inline LubricationResistances lubrication_resistances(const LubricationParams &p, double mu_f,
                                                       double a1, double a2, double h)
 {
-  LubricationResistances r;
-  const double abar = 0.5 * (a1 + a2);
-  const LubricationGapTerms g = lubrication_gap_terms(p, abar, h);
-  if (g.sn == 0.0 && g.lt == 0.0 && g.lr == 0.0) return r;
-  const double beta = a2 / a1;
-  const double b1 = 1.0 + beta;
-  const double b4 = b1 * b1 * b1 * b1;
-  const double alpha = kPi * mu_f * abar * p.prefactor;
-  r.XA = 6.0 * alpha * 4.0 * beta * beta / b4 * g.sn;
-  r.YA = 6.0 * alpha * 8.0 * beta * (2.0 + beta + 2.0 * beta * beta) / (15.0 * b4) * g.lt;
-  r.YB1 = 4.0 * alpha * abar * (-4.0 * beta * (4.0 + beta)) / (5.0 * b4) * g.lt;
-  r.YB2 = 4.0 * alpha * abar * 4.0 * beta * (4.0 * beta * beta + beta) / (5.0 * b4) * g.lt;
-  const double c = 8.0 * alpha * abar * abar / (5.0 * b4) * g.lr;
-  r.YC11 = c * 16.0 * beta;
-  r.YC12 = r.YC21 = c * 4.0 * beta * beta;
-  r.YC22 = c * 16.0 * beta * beta * beta;
-  return r;
+  const LubricationConstants c = lubrication_constants(p, mu_f);
+  const PairGeometry geo = pair_geometry(c, a1, a2);
+  return lubrication_resistances(geo, lubrication_gap_terms(c, geo.abar, h));
 }
 
 inline LubricationResistances lubrication_resistances_wall(const LubricationParams &p,
                                                            double mu_f, double a, double h)
 {
-  LubricationResistances r;
-  const LubricationGapTerms g = lubrication_gap_terms(p, a, h);
-  const double alpha = kPi * mu_f * a * p.prefactor;
-  r.XA = 6.0 * alpha * g.sn;
-  r.YA = 6.0 * alpha * (8.0 / 15.0) * g.lt;
-  r.YB1 = 4.0 * alpha * a * (-1.0 / 5.0) * g.lt;
-  r.YC11 = 8.0 * alpha * a * a * (2.0 / 5.0) * g.lr;
-  return r;
+  const LubricationConstants c = lubrication_constants(p, mu_f);
+  const PairGeometry geo = wall_geometry(c, a);
+  return lubrication_resistances(geo, lubrication_gap_terms(c, a, h));
 }
 
 struct PairForces {
@@ -318,7 +416,7 @@ struct PairForces {
 };
 
 // u = v1 - v2, n from 2 to 1. For a wall pass w2 = 0 and resistances from the _wall variant.
-inline PairForces lubrication_forces(const LubricationResistances &r, const Vec3 &n,
+LBFS_SUSP_INLINE PairForces lubrication_forces(const LubricationResistances &r, const Vec3 &n,
                                      const Vec3 &u, const Vec3 &w1, const Vec3 &w2)
 {
   PairForces out;
@@ -399,10 +497,115 @@ inline void reset_history(const PairModel &m, double *history)
   for (int k = 0; k < nh; ++k) history[k] = 0.0;
 }
 
+// ------------------------------------------------------------------------------------------
+// Everything of a PairModel that does not depend on the radii, derived once per type pair
+// (pair init_one, fix init) together with the viscosity: the lubrication constants above, the
+// restitution damping ratio (one log and sqrt per type pair instead of per contact), the reach.
+// evaluate_pair/evaluate_wall below take these; the PairModel overloads build them per call.
+// ------------------------------------------------------------------------------------------
+struct PairConstants {
+  NormalParams normal;
+  double zeta = 0.0;           // damping ratio of DampingModel::Restitution
+  TangentialParams tangential;
+  RollingParams rolling;
+  LubricationConstants lubrication;
+  RepulsionParams repulsion;
+  double reach = 0.0;          // PairModel::reach()
+  int nhist = 3;               // doubles of history this model uses (reset_history)
+};
+
+inline PairConstants pair_constants(const PairModel &m, double mu_f)
+{
+  PairConstants c;
+  c.normal = m.normal;
+  if (m.normal.damping == DampingModel::Restitution)
+    c.zeta = restitution_damping_ratio(m.normal.damp);
+  c.tangential = m.tangential;
+  c.rolling = m.rolling;
+  c.lubrication = lubrication_constants(m.lubrication, mu_f);
+  c.repulsion = m.repulsion;
+  c.reach = m.reach();
+  c.nhist = m.rolling.enabled ? 6 : 3;
+  return c;
+}
+
+// the damping coefficient of one contact (normal_damping_coefficient with zeta precomputed)
+LBFS_SUSP_INLINE double contact_damping(const PairConstants &c, double meff)
+{
+  switch (c.normal.damping) {
+    case DampingModel::None:
+      return 0.0;
+    case DampingModel::Gamma:
+      return c.normal.damp;
+    case DampingModel::Restitution:
+      return 2.0 * std::sqrt(meff * c.normal.kn) * c.zeta;
+  }
+  return 0.0;
+}
+
+LBFS_SUSP_INLINE void reset_history(const PairConstants &c, double *history)
+{
+  if (!history) return;
+  for (int k = 0; k < c.nhist; ++k) history[k] = 0.0;
+}
+
+// repulsion force along n and its potential
+LBFS_SUSP_INLINE double repulsion_force_energy(const RepulsionParams &p, double h, double &energy)
+{
+  if (!p.enabled || h >= p.cut) return 0.0;
+  if (h <= 0.0) {
+    energy += p.fr * (p.lambda - h);
+    return p.fr;
+  }
+  const double f = p.fr * std::exp(-h / p.lambda);
+  energy += f * p.lambda;
+  return f;
+}
+
+// The contact part (h < 0) shared by pairs and walls: normal, tangential, rolling. u is the
+// relative velocity, vt that of the contact points, a1/a2 the lever arms (a2 = 0 for a wall).
+LBFS_SUSP_INLINE void contact_forces(const PairConstants &c, PairOutput &out, double overlap,
+                           const Vec3 &n, const Vec3 &u, const Vec3 &vt, const Vec3 &w1,
+                           const Vec3 &w2, double a1, double a2, double a_eff, double meff,
+                           double *history, double dt, bool update)
+{
+  out.touching = true;
+  const double vn = dot(u, n);
+  const double gamma = contact_damping(c, meff);
+  double fn, energy;
+  if (c.normal.model == NormalModel::Hooke) {
+    fn = c.normal.kn * overlap - gamma * vn;
+    energy = 0.5 * c.normal.kn * overlap * overlap;
+  } else {
+    const double s = std::sqrt(a_eff * overlap);
+    fn = s * (c.normal.kn * overlap - gamma * vn);
+    energy = 0.4 * c.normal.kn * s * overlap * overlap;
+  }
+  out.fn_contact = fn;
+  out.energy += energy;
+  out.f1 = out.f1 + fn * n;
+  const double fn_abs = std::fabs(fn);
+
+  const TangentialResult tr = tangential_force(c.tangential, history, n, vt, fn_abs, dt, update);
+  out.ft = tr.force;
+  out.f1 = out.f1 + tr.force;
+  const Vec3 ftxn = cross(tr.force, n);
+  out.t1 = out.t1 + a1 * ftxn;
+  out.t2 = out.t2 + a2 * ftxn;
+
+  if (c.rolling.enabled) {
+    const Vec3 tr1 = rolling_torque(c.rolling, history ? history + 3 : nullptr, n, w1, w2, a_eff,
+                                    fn_abs, dt, update);
+    out.t1 = out.t1 + tr1;
+    out.t2 = out.t2 - tr1;
+  }
+}
+
 // history: 3 doubles, or PairModel::kHistory = 6 when rolling is on; evaluate_pair zeroes it
 // when it finds no contact. history may be null when tangential and rolling are off.
-inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double mu_f,
-                                double *history, double dt, bool update)
+// geo = pair_geometry(c.lubrication, in.a1, in.a2) (or a cached copy of it).
+LBFS_SUSP_INLINE PairOutput evaluate_pair(const PairConstants &c, const PairGeometry &geo,
+                                const PairInput &in, double *history, double dt, bool update)
 {
   PairOutput out;
   const double r = norm(in.d);
@@ -411,13 +614,13 @@ inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double 
   out.gap = h;
   const Vec3 u = in.v1 - in.v2;
 
-  if (m.repulsion.enabled) {
-    out.f_repulsion = repulsion_force(m.repulsion, h);
-    out.energy += repulsion_energy(m.repulsion, h);
+  if (c.repulsion.enabled) {
+    out.f_repulsion = repulsion_force_energy(c.repulsion, h, out.energy);
     out.f1 = out.f_repulsion * n;
   }
-  if (m.lubrication.enabled) {
-    const LubricationResistances res = lubrication_resistances(m.lubrication, mu_f, in.a1, in.a2, h);
+  if (c.lubrication.enabled) {
+    const LubricationResistances res =
+        lubrication_resistances(geo, lubrication_gap_terms(c.lubrication, geo.abar, h));
     const PairForces lf = lubrication_forces(res, n, u, in.w1, in.w2);
     out.f_lubrication = lf.f1;
     out.f1 = out.f1 + lf.f1;
@@ -425,77 +628,62 @@ inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double 
     out.t2 = lf.t2;
   }
   if (h >= 0.0) {
-    reset_history(m, history);
+    reset_history(c, history);
     return out;
   }
-  out.touching = true;
-  const double a_eff = in.a1 * in.a2 / (in.a1 + in.a2);
-  const double vn = dot(u, n);
-  const NormalResult nr = normal_force(m.normal, -h, vn, a_eff, in.meff);
-  out.fn_contact = nr.fn;
-  out.energy += nr.energy;
-  out.f1 = out.f1 + nr.fn * n;
-  const double fn_abs = std::fabs(nr.fn);
-
   // relative velocity of the contact points (contact point of 1 at -a1 n, of 2 at +a2 n)
   const Vec3 vt = tangential_part(u, n) - cross(in.a1 * in.w1 + in.a2 * in.w2, n);
-  const TangentialResult tr = tangential_force(m.tangential, history, n, vt, fn_abs, dt, update);
-  out.ft = tr.force;
-  out.f1 = out.f1 + tr.force;
-  const Vec3 ftxn = cross(tr.force, n);
-  out.t1 = out.t1 + in.a1 * ftxn;
-  out.t2 = out.t2 + in.a2 * ftxn;
-
-  if (m.rolling.enabled) {
-    const Vec3 tr1 =
-        rolling_torque(m.rolling, history ? history + 3 : nullptr, n, in.w1, in.w2, a_eff, fn_abs, dt, update);
-    out.t1 = out.t1 + tr1;
-    out.t2 = out.t2 - tr1;
-  }
+  contact_forces(c, out, -h, n, u, vt, in.w1, in.w2, in.a1, in.a2, geo.aeff, in.meff, history,
+                 dt, update);
   return out;
+}
+
+inline PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double mu_f,
+                                double *history, double dt, bool update)
+{
+  const PairConstants c = pair_constants(m, mu_f);
+  return evaluate_pair(c, pair_geometry(c.lubrication, in.a1, in.a2), in, history, dt, update);
 }
 
 // Sphere against a plane at rest. n = unit normal of the plane pointing towards the sphere,
 // h = distance of the centre from the plane minus a. in.a2, in.v2, in.w2 are ignored.
-inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const Vec3 &n, double h,
-                                double mu_f, double *history, double dt, bool update)
+// geo = wall_geometry(c.lubrication, in.a1).
+LBFS_SUSP_INLINE PairOutput evaluate_wall(const PairConstants &c, const PairGeometry &geo,
+                                const PairInput &in, const Vec3 &n, double h, double *history,
+                                double dt, bool update)
 {
   PairOutput out;
   out.gap = h;
   const Vec3 u = in.v1;
   const Vec3 zero{};
-  if (m.repulsion.enabled) {
-    out.f_repulsion = repulsion_force(m.repulsion, h);
-    out.energy += repulsion_energy(m.repulsion, h);
+  if (c.repulsion.enabled) {
+    out.f_repulsion = repulsion_force_energy(c.repulsion, h, out.energy);
     out.f1 = out.f_repulsion * n;
   }
-  if (m.lubrication.enabled) {
-    const LubricationResistances res = lubrication_resistances_wall(m.lubrication, mu_f, in.a1, h);
+  if (c.lubrication.enabled) {
+    const LubricationResistances res =
+        lubrication_resistances(geo, lubrication_gap_terms(c.lubrication, in.a1, h));
     const PairForces lf = lubrication_forces(res, n, u, in.w1, zero);
     out.f_lubrication = lf.f1;
     out.f1 = out.f1 + lf.f1;
     out.t1 = lf.t1;
   }
   if (h >= 0.0) {
-    reset_history(m, history);
+    reset_history(c, history);
     return out;
   }
-  out.touching = true;
-  const double vn = dot(u, n);
-  const NormalResult nr = normal_force(m.normal, -h, vn, in.a1, in.meff);
-  out.fn_contact = nr.fn;
-  out.energy += nr.energy;
-  out.f1 = out.f1 + nr.fn * n;
-  const double fn_abs = std::fabs(nr.fn);
   const Vec3 vt = tangential_part(u, n) - cross(in.a1 * in.w1, n);
-  const TangentialResult tr = tangential_force(m.tangential, history, n, vt, fn_abs, dt, update);
-  out.ft = tr.force;
-  out.f1 = out.f1 + tr.force;
-  out.t1 = out.t1 + in.a1 * cross(tr.force, n);
-  if (m.rolling.enabled)
-    out.t1 = out.t1 + rolling_torque(m.rolling, history ? history + 3 : nullptr, n, in.w1, zero, in.a1, fn_abs, dt,
-                                     update);
+  contact_forces(c, out, -h, n, u, vt, in.w1, zero, in.a1, 0.0, in.a1, in.meff, history, dt,
+                 update);
+  out.t2 = Vec3{};
   return out;
+}
+
+inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const Vec3 &n, double h,
+                                double mu_f, double *history, double dt, bool update)
+{
+  const PairConstants c = pair_constants(m, mu_f);
+  return evaluate_wall(c, wall_geometry(c.lubrication, in.a1), in, n, h, history, dt, update);
 }
 
 }    // namespace lbfs::suspension
