@@ -108,9 +108,13 @@ FixLBFSWallSuspension::FixLBFSWallSuspension(LAMMPS *lmp, int narg, char **arg) 
   use_history = (model.tangential.enabled || model.rolling.enabled) ? 1 : 0;
   nhist = use_history ? model.history_size() : 0;
   if (use_history) {
+    // the wall springs follow atoms across ranks and into restart files (per-atom restart:
+    // Modify::add_fix hands them back when a fix of this ID and style is defined again)
+    restart_peratom = 1;
     maxexchange = nwall * nhist;
     grow_arrays(atom->nmax);
     atom->add_callback(Atom::GROW);
+    atom->add_callback(Atom::RESTART);
     for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
   }
   force_flag = 0;
@@ -121,6 +125,7 @@ FixLBFSWallSuspension::~FixLBFSWallSuspension()
 {
   if (use_history) {
     atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::RESTART);
     memory->destroy(history);
   }
 }
@@ -276,4 +281,45 @@ int FixLBFSWallSuspension::unpack_exchange(int nlocal, double *buf)
 {
   for (int k = 0; k < nwall * nhist; k++) history[nlocal][k] = buf[k];
   return nwall * nhist;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom restart: [1 + nwall*nhist, the springs of wall 0, wall 1, ...]
+------------------------------------------------------------------------- */
+
+int FixLBFSWallSuspension::pack_restart(int i, double *buf)
+{
+  if (!use_history) return 0;
+  const int n = nwall * nhist;
+  buf[0] = n + 1;
+  for (int k = 0; k < n; k++) buf[k + 1] = history[i][k];
+  return n + 1;
+}
+
+void FixLBFSWallSuspension::unpack_restart(int nlocal, int nth)
+{
+  if (!use_history) return;
+  double **extra = atom->extra;
+  // skip the values of the fixes packed before this one
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  const int n = nwall * nhist;
+  if (static_cast<int>(extra[nlocal][m]) != n + 1)
+    error->one(FLERR,
+               "Fix wall/suspension {}: the restart file holds {} wall-spring values per atom, "
+               "this fix needs {} (define the same walls, in the same order, with the same "
+               "friction/rolling model as when the restart was written)",
+               id, static_cast<int>(extra[nlocal][m]) - 1, n);
+  m++;
+  for (int k = 0; k < n; k++) history[nlocal][k] = extra[nlocal][m++];
+}
+
+int FixLBFSWallSuspension::size_restart(int /*nlocal*/)
+{
+  return use_history ? nwall * nhist + 1 : 0;
+}
+
+int FixLBFSWallSuspension::maxsize_restart()
+{
+  return use_history ? nwall * nhist + 1 : 0;
 }

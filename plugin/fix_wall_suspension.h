@@ -33,6 +33,10 @@ class FixLBFSWallSuspension : public Fix {
   void set_arrays(int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
 
  protected:
   static constexpr int MAXWALL = 6;

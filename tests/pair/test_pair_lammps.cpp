@@ -400,3 +400,90 @@ TEST(PairLammps, ViscosityComesFromTheFluidFix)
   EXPECT_NEAR(t[i2][2], 2 * 23.1536, 2 * 0.5e-4);
   EXPECT_DOUBLE_EQ(f[i2][0], -f[i1][0]);
 }
+
+namespace {
+// Four spheres resting on a frictional bottom wall under gravity, sliding and spinning, two of
+// them touching each other. Every force depends on positions and contact history only (no
+// dashpots, no lubrication), so a run continued from a restart must follow the uninterrupted
+// run to round-off. (LAMMPS recomputes the forces at the start of a continued run with
+// full-step velocities, where the uninterrupted run used half-step ones; with a dashpot that
+// alone would separate the two runs, for any granular style.)
+const char *wall_friction_contact = "normal hooke 4000 tangential linear_history 800 0 0.5";
+
+// everything that is not in a restart file: settings, pair coefficients live in it
+void wall_friction_fixes(Instance &lmp, const std::string &wall_id)
+{
+  lmp.cmd("comm_modify vel yes");
+  lmp.cmd("neighbor 0.2 bin");
+  lmp.cmd("neigh_modify every 1 delay 0 check yes");
+  lmp.cmd("fix " + wall_id + " all wall/suspension zlo EDGE " + wall_friction_contact);
+  lmp.cmd("fix g all gravity 10 vector 0 0 -1");
+  lmp.cmd("fix integrate all nve/sphere");
+}
+
+void wall_friction_setup(Instance &lmp)
+{
+  for (const char *c :
+       {"units lj", "atom_style sphere", "atom_modify map array", "boundary p p f",
+        "region box block 0 10 0 10 0 10", "create_box 1 box", "create_atoms 1 single 2 2 0.995",
+        "create_atoms 1 single 3.99 2 0.995", "create_atoms 1 single 2 6 0.99",
+        "create_atoms 1 single 6 6 0.995", "set atom * diameter 2.0 density 1.0",
+        "velocity all set 0 0 0", "set atom 1 vx 0.5 vy 0.1", "set atom 3 vx -0.2 vy 0.4",
+        "set atom 4 omega 0.3 -0.5 0.2", "set atom 2 omega 0 0 1", "timestep 1e-3",
+        "pair_style granular/suspension"})
+    lmp.cmd(c);
+  lmp.cmd(std::string("pair_coeff * * ") + wall_friction_contact);
+  wall_friction_fixes(lmp, "w");
+}
+
+// positions, velocities, spins, forces, torques by atom id
+std::map<std::string, std::map<int, std::vector<double>>> wall_state(Instance &lmp)
+{
+  std::map<std::string, std::map<int, std::vector<double>>> out;
+  const int n = lmp.natoms();
+  auto *id = static_cast<int *>(lammps_extract_atom(lmp.h, "id"));
+  for (const char *name : {"x", "v", "omega", "f", "torque"}) {
+    auto **a = static_cast<double **>(lammps_extract_atom(lmp.h, name));
+    for (int i = 0; i < n; i++) out[name][id[i]] = {a[i][0], a[i][1], a[i][2]};
+  }
+  return out;
+}
+}    // namespace
+
+TEST(WallLammps, FrictionSpringsSurviveRestart)
+{
+  const std::string restart = "wall_friction.*.restart";
+  std::map<std::string, std::map<int, std::vector<double>>> straight, resumed, forgotten;
+  {
+    // uninterrupted: 400 steps, the restart file written at step 200 on the way
+    Instance lmp("on");
+    wall_friction_setup(lmp);
+    lmp.cmd("restart 200 " + restart);
+    lmp.cmd("run 400 post no");
+    straight = wall_state(lmp);
+  }
+  for (const std::string wall_id : {"w", "w_new"}) {
+    // continued from step 200; a fix with another ID does not get the springs back
+    Instance lmp("on");
+    lmp.cmd("read_restart wall_friction.200.restart");
+    wall_friction_fixes(lmp, wall_id);
+    lmp.cmd("run 200 post no");
+    (wall_id == "w" ? resumed : forgotten) = wall_state(lmp);
+  }
+  ASSERT_EQ(straight["x"].size(), 4u);
+  ASSERT_EQ(resumed["x"].size(), 4u);
+  // the wall springs matter in this state: all four spheres touch the wall and are loaded
+  // tangentially, so losing the springs (the fix with a new ID) changes the motion visibly
+  double lost = 0.0, kept = 0.0;
+  for (const char *q : {"x", "v", "omega", "f", "torque"}) {
+    const double scale = max_abs(straight[q]);
+    ASSERT_GT(scale, 0.0) << q;
+    lost = std::max(lost, max_diff(straight[q], forgotten[q]) / scale);
+    kept = std::max(kept, max_diff(straight[q], resumed[q]) / scale);
+    // continued from the restart: the uninterrupted run to round-off
+    EXPECT_LT(max_diff(straight[q], resumed[q]), 1e-10 * scale) << q;
+  }
+  EXPECT_GT(lost, 1e-3);
+  std::printf("wall restart: worst relative difference %.3e resumed, %.3e without springs\n", kept,
+              lost);
+}
