@@ -13,6 +13,7 @@
 #include "lbm_core/free_surface_stepper.h"
 #include "lbm_core/particles_direct_forcing.h"
 #include "lbm_core/particles_moving_spheres.h"
+#include "lbm_core/vtk_writer.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -478,7 +479,8 @@ void FixLBFSFreeSurface::build_lattice()
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
 
-  if (!restart_state_.empty()) {
+  const bool restored = !restart_state_.empty();
+  if (restored) {
     restore_state();
   } else {
     // Initial liquid at rest with the hydrostatic density of F = rho0 g:
@@ -531,6 +533,14 @@ void FixLBFSFreeSurface::build_lattice()
     if (coupled_bit_) m.suspension = std::make_unique<lbfs::DirectForcing>(*m.fluid);
     gather_bodies();
     if (m.impactor) {
+      // After a restart the restored flags already hold the bodies' solid cells; MovingSpheres
+      // treats solid cells it does not own as foreign solids and would skip them. Hand them back
+      // as empty cells (they hold no mass: fill = mass = 0) so that place() re-adopts exactly
+      // the same cells; their PDFs are kept, so the continued run is bitwise the same.
+      if (restored)
+        for (lbfs::Block &b : m.fluid->blocks())
+          for (std::size_t c = 0; c < b.ncells(); ++c)
+            if (lbfs::is_moving_solid(b.type(c))) b.set_type(c, lbfs::kGas);
       m.impactor->set_spheres(m.bb_states);
       m.impactor->place(*m.fluid);    // initial voxelisation, before the stepper measures mass
     }
@@ -888,7 +898,14 @@ void FixLBFSFreeSurface::end_of_step()
 
 void FixLBFSFreeSurface::write_vtk()
 {
-  // Filled in once lbm_core's VTK writer lands.
+  // <prefix>_<step>_b<k>.vti per rank (+ <prefix>_<step>.pvti from rank 0 when decomposed),
+  // lattice units, cell (i,j,k) centred at (i,j,k).
+  const std::string base = fmt::format("{}_{}", vtk_prefix_, update->ntimestep);
+  try {
+    lbfs::write_vti(*impl_->fluid, base);
+  } catch (lbfs::Error &e) {
+    error->one(FLERR, "Fix lb/freesurface: vtk output: {}", e.what());
+  }
 }
 
 /* ---------------------------------------------------------------------- */

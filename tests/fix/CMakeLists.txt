@@ -13,3 +13,12 @@ if(TARGET lbm_core)
   target_compile_definitions(test_lbfs_halo_exchange PRIVATE OMPI_SKIP_MPICXX)
   gtest_discover_tests(test_lbfs_halo_exchange PROPERTIES LABELS "fix")
 endif()
+
+add_executable(test_fix_lb_lammps test_fix_lb_lammps.cpp)
+target_include_directories(test_fix_lb_lammps PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
+target_link_libraries(test_fix_lb_lammps PRIVATE lbfs_plugin_command GTest::gtest_main
+                                                 lbfs_warnings)
+target_compile_definitions(test_fix_lb_lammps PRIVATE LBFS_PLUGIN_PATH="$<TARGET_FILE:lbfsplugin>")
+add_dependencies(test_fix_lb_lammps lbfsplugin)
+gtest_discover_tests(test_fix_lb_lammps PROPERTIES LABELS "fix" ENVIRONMENT "OMP_NUM_THREADS=1"
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

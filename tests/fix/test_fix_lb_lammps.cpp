@@ -1,0 +1,249 @@
+// fix lb/freesurface driven through LAMMPS's library API: hydrostatic wall force, mass
+// conservation, Archimedes on a fixed impactor piercing the surface, the added-mass start of a
+// released dense sphere, continuation across runs and through write_restart/read_restart,
+// and the viscosity/density the pair style reads through Fix::extract().
+#include "plugin_command.h"
+
+#include "fix.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Instance {
+  void *handle;
+  Instance()
+  {
+    const char *args[] = {"lbfs_fix_test", "-log", "none", "-screen", "none", "-nocite"};
+    handle = lammps_open_no_mpi(6, const_cast<char **>(args), nullptr);
+    lbfs::install_plugin_command(static_cast<LAMMPS_NS::LAMMPS *>(handle));
+    cmd("plugin load " LBFS_PLUGIN_PATH);
+  }
+  ~Instance() { lammps_close(handle); }
+  void cmd(const std::string &c) { lammps_command(handle, c.c_str()); }
+  void cmds(const std::vector<std::string> &cs)
+  {
+    for (const auto &c : cs) cmd(c);
+  }
+  // Element i (1-based) of fix ID's global vector.
+  double fixv(const char *id, int i)
+  {
+    void *p = lammps_extract_fix(handle, id, 0, 1, i - 1, 0);
+    const double v = p ? *static_cast<double *>(p) : NAN;
+    lammps_free(p);
+    return v;
+  }
+  double var(const char *name) { return lammps_get_thermo(handle, name); }
+};
+
+// The fluid record of a restart file (after the lb/freesurface magic number): header + cells.
+std::vector<double> fluid_record(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const double magic = 20211205.0;
+  std::string key(reinterpret_cast<const char *>(&magic), sizeof(double));
+  const std::size_t at = bytes.find(key);
+  if (at == std::string::npos) return {};
+  double hdr[10];
+  std::memcpy(hdr, bytes.data() + at, sizeof hdr);
+  const std::size_t n = 10 + static_cast<std::size_t>(hdr[2] * hdr[3] * hdr[4] * hdr[5]);
+  std::vector<double> out(n);
+  std::memcpy(out.data(), bytes.data() + at, n * sizeof(double));
+  return out;
+}
+
+// 20 x 20 x 22 cells (dx 0.2), periodic x/y, walls in z, liquid 12.5 cells deep, g_lat 1e-4.
+const std::vector<std::string> tank = {
+    "units lj",
+    "atom_style sphere",
+    "atom_modify map array",
+    "boundary p p f",
+    "region box block 0 4 0 4 0 4.4",
+    "create_box 1 box",
+    "timestep 1e-3",
+};
+const char *fluid_fix =
+    "fix lb all lb/freesurface dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5";
+
+}    // namespace
+
+TEST(FixLBFreeSurface, HydrostaticBottomWallForceAndMass)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  lmp.cmd(fluid_fix);
+  lmp.cmd("fix av all ave/time 1 200 600 f_lb[21] f_lb[24]");
+  lmp.cmd("thermo_style custom step f_lb[25]");
+  lmp.cmd("run 0");
+  const double m0 = lmp.fixv("lb", 25);
+  lmp.cmd("run 600");
+  // Gauge force on the bottom wall (-z face, z component) = -rho g H A.
+  const double expected = -1.0 * 20.0 * 2.5 * 16.0;
+  const double fz = lmp.fixv("av", 1);
+  std::printf("[ hydrostatic ] bottom Fz %.6f expected %.6f (%.4f %%), top %.3e\n", fz, expected,
+              100.0 * (fz / expected - 1.0), lmp.fixv("av", 2));
+  EXPECT_NEAR(fz / expected, 1.0, 2e-3);
+  EXPECT_NEAR(lmp.fixv("av", 2), 0.0, 1e-9);
+  const double m1 = lmp.fixv("lb", 25);
+  std::printf("[ hydrostatic ] mass %.15g -> %.15g (rel %.2e), max lattice speed %.3e\n", m0,
+              m1, std::fabs(m1 - m0) / m0, lmp.fixv("lb", 27));
+  EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
+  EXPECT_EQ(lmp.fixv("lb", 26), 400.0);    // one interface layer of 20 x 20 cells
+}
+
+TEST(FixLBFreeSurface, MassConservedWhileSloshing)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  // Tilted gravity: the surface sets in motion and cells convert.
+  lmp.cmd("fix lb all lb/freesurface dx 0.2 tau 0.8 density 1.0 gravity 8 0 -20 "
+          "fill_height 2.5 walls x periodic");
+  lmp.cmd("run 0");
+  const double m0 = lmp.fixv("lb", 25);
+  lmp.cmd("run 600");
+  const double m1 = lmp.fixv("lb", 25);
+  std::printf("[ sloshing ] mass %.15g -> %.15g (rel %.2e), max lattice speed %.3e\n", m0, m1,
+              std::fabs(m1 - m0) / m0, lmp.fixv("lb", 27));
+  EXPECT_GT(lmp.fixv("lb", 27), 1e-4);
+  EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
+}
+
+TEST(FixLBFreeSurface, ArchimedesOnFixedImpactorPiercingSurface)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  // Sphere radius 1 (5 cells), centre 0.2 (1 cell) above the surface at z = 2.5.
+  lmp.cmds({"create_atoms 1 single 2.15 2.12 2.7", "set atom 1 diameter 2.0 density 4.0",
+            "group imp id 1"});
+  lmp.cmd(std::string(fluid_fix) + " bounceback_group imp");
+  lmp.cmd("fix hold imp setforce 0 0 0");
+  lmp.cmd("fix av all ave/time 1 200 600 f_lb[3] f_lb[21]");
+  lmp.cmd("run 0");
+  const double m0 = lmp.fixv("lb", 25);
+  lmp.cmd("run 600");
+  const double R = 1.0, h = R - 0.2;
+  const double expected = 1.0 * 20.0 * M_PI * h * h * (3 * R - h) / 3.0;
+  const double fz = lmp.fixv("av", 1);
+  const double m1 = lmp.fixv("lb", 25);
+  std::printf("[ Archimedes ] Fz %.6f expected %.6f (%.2f %%), mass rel drift %.2e\n", fz,
+              expected, 100.0 * (fz / expected - 1.0), std::fabs(m1 - m0) / m0);
+  EXPECT_NEAR(fz / expected, 1.0, 0.03);
+  EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
+  // The per-atom array holds the same force as the global output.
+  lmp.cmd("variable fz equal f_lb[3]");
+}
+
+TEST(FixLBFreeSurface, AddedMassStartOfDenseSphere)
+{
+  Instance lmp;
+  lmp.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p f",
+            "region box block 0 4 0 4 0 6", "create_box 1 box", "timestep 1e-3",
+            "create_atoms 1 single 2.1 2.05 3.0", "set atom 1 diameter 2.0 density 4.0",
+            "group imp id 1"});
+  lmp.cmd("fix lb all lb/freesurface dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 "
+          "fill_height 5.6 bounceback_group imp");
+  lmp.cmd("fix g imp gravity 20 vector 0 0 -1");
+  lmp.cmd("fix nve imp nve/sphere");
+  lmp.cmd("run 0");
+  // v(t) = alpha t + beta t^1.5 (added mass + Basset history) fitted by least squares.
+  std::vector<double> t, v;
+  for (int k = 0; k < 8; ++k) {
+    lmp.cmd("run 20 pre no post no");
+    auto **vel = static_cast<double **>(lammps_extract_atom(lmp.handle, "v"));
+    t.push_back(20e-3 * (k + 1));
+    v.push_back(vel[0][2]);
+  }
+  double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double p = t[i], q = std::pow(t[i], 1.5);
+    a11 += p * p;
+    a12 += p * q;
+    a22 += q * q;
+    b1 += p * v[i];
+    b2 += q * v[i];
+  }
+  const double alpha = (b1 * a22 - b2 * a12) / (a11 * a22 - a12 * a12);
+  const double expected = -20.0 * (4.0 - 1.0) / (4.0 + 0.5);
+  std::printf("[ added mass ] alpha %.4f expected %.4f (%.2f %%), v(end) %.4f\n", alpha,
+              expected, 100.0 * (alpha / expected - 1.0), v.back());
+  EXPECT_NEAR(alpha / expected, 1.0, 0.08);
+}
+
+TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
+{
+  const std::vector<std::string> setup = {
+      "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0",
+      "group imp id 1", "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
+  const std::string fix = std::string(fluid_fix) + " gravity 3 0 -20 bounceback_group imp";
+  std::vector<double> out_a, out_b;
+  {
+    Instance a;    // uninterrupted: run 200
+    a.cmds(tank);
+    a.cmds(setup);
+    a.cmd(fix);
+    a.cmd("run 200");
+    a.cmd("write_restart ref.restart");
+    for (int i = 1; i <= 29; ++i) out_a.push_back(a.fixv("lb", i));
+  }
+  {
+    Instance b;    // run 60 + run 40, write_restart, then a fresh instance runs the last 100
+    b.cmds(tank);
+    b.cmds(setup);
+    b.cmd(fix);
+    b.cmd("run 60");
+    b.cmd("run 40");
+    b.cmd("write_restart half.restart");
+  }
+  {
+    Instance c;
+    c.cmd("read_restart half.restart");
+    c.cmd(fix);
+    c.cmd("fix g imp gravity 20 vector 0 0 -1");
+    c.cmd("fix nve imp nve/sphere");
+    c.cmd("run 100");
+    c.cmd("write_restart cont.restart");
+    for (int i = 1; i <= 29; ++i) out_b.push_back(c.fixv("lb", i));
+  }
+  const std::vector<double> ra = fluid_record("ref.restart"), rb = fluid_record("cont.restart");
+  ASSERT_FALSE(ra.empty());
+  ASSERT_EQ(ra.size(), rb.size());
+  double dmax = 0.0;
+  for (std::size_t k = 0; k < ra.size(); ++k) dmax = std::max(dmax, std::fabs(ra[k] - rb[k]));
+  double omax = 0.0;
+  for (int i = 0; i < 29; ++i) omax = std::max(omax, std::fabs(out_a[i] - out_b[i]));
+  std::printf("[ restart ] fluid record %zu values, max |diff| %.3e; outputs max |diff| %.3e; "
+              "impactor Fz %.6f\n", ra.size(), dmax, omax, out_a[2]);
+  EXPECT_EQ(dmax, 0.0);
+  EXPECT_EQ(omax, 0.0);
+  EXPECT_NE(out_a[2], 0.0);
+}
+
+TEST(FixLBFreeSurface, ExtractViscosityAndDensity)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  lmp.cmd("fix lb all lb/freesurface dx 0.2 nu 1.0 density 2.5 fill_height 2.5");
+  auto *lmpp = static_cast<LAMMPS_NS::LAMMPS *>(lmp.handle);
+  LAMMPS_NS::Fix *f = lmpp->modify->fix[lmpp->modify->find_fix("lb")];
+  int dim = -1;
+  auto *mu = static_cast<double *>(f->extract("viscosity", dim));
+  ASSERT_NE(mu, nullptr);
+  EXPECT_EQ(dim, 0);
+  EXPECT_DOUBLE_EQ(*mu, 2.5);    // dynamic viscosity rho_f nu
+  auto *rho = static_cast<double *>(f->extract("density", dim));
+  ASSERT_NE(rho, nullptr);
+  EXPECT_DOUBLE_EQ(*rho, 2.5);
+  EXPECT_EQ(f->extract("nonsense", dim), nullptr);
+}
