@@ -1,6 +1,24 @@
 #include "block.h"
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace lbfs {
+
+void *allocate_huge(std::size_t bytes)
+{
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  const bool big = bytes >= kHuge;
+  const std::size_t align = big ? kHuge : 64;
+  const std::size_t size = (bytes + align - 1) / align * align;
+  void *p = std::aligned_alloc(align, size == 0 ? align : size);
+  if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (big) madvise(p, size, MADV_HUGEPAGE);    // a hint only; failure is harmless
+#endif
+  return p;
+}
 
 Block::Block(const DomainSpec &domain, Int3 offset, Int3 extent)
     : domain_(domain), offset_(offset), extent_(extent)

@@ -8,6 +8,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 namespace lbfs {
@@ -15,6 +17,23 @@ namespace lbfs {
 // Blocks smaller than this run their sweeps on one thread: thread start-up and barriers cost
 // more than the work (and hurt badly on a loaded machine).
 constexpr std::size_t kOmpMinCells = 1u << 15;
+
+// Allocator for the big PDF arrays: 2 MiB aligned and marked for transparent huge pages, so
+// the 38 concurrent streams of the kernel do not thrash the TLB.
+template <class T> struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U> HugePageAllocator(const HugePageAllocator<U> &) {}
+  T *allocate(std::size_t n);
+  void deallocate(T *p, std::size_t) { std::free(p); }
+  template <class U> bool operator==(const HugePageAllocator<U> &) const { return true; }
+  template <class U> bool operator!=(const HugePageAllocator<U> &) const { return false; }
+};
+void *allocate_huge(std::size_t bytes);
+template <class T> T *HugePageAllocator<T>::allocate(std::size_t n)
+{
+  return static_cast<T *>(allocate_huge(n * sizeof(T)));
+}
 
 class Block {
  public:
@@ -80,7 +99,7 @@ class Block {
   int sx_, sy_, sz_;
   std::size_t n_;
   std::ptrdiff_t nb_[d3q19::kQ];
-  std::vector<double> f_[2];
+  std::vector<double, HugePageAllocator<double>> f_[2];
   int cur_ = 0;
 };
 
