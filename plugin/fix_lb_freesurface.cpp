@@ -394,6 +394,10 @@ void FixLBFSFreeSurface::init()
     if (any)
       error->all(FLERR, "Fix lb/freesurface: an atom belongs to both coupled_group and "
                         "bounceback_group");
+    // Ghost copies of suspended particles need their velocity (u_p of the forcing).
+    if (coupled_bit_ && comm->nprocs > 1 && !comm->ghost_velocity)
+      error->all(FLERR, "Fix lb/freesurface: coupled_group on several MPI ranks needs "
+                        "comm_modify vel yes (ghost particles must carry v and omega)");
     // Direct forcing sums each rank's nodes onto local and ghost atoms, then reverse-
     // communicates: every particle reaching into a sub-domain must be a ghost there.
     if (coupled_bit_ && comm->nprocs > 1 && comm->get_comm_cutoff() < rall + dx_)
@@ -648,7 +652,7 @@ void FixLBFSFreeSurface::advance_fluid()
   std::vector<double> bb_load(6 * nbb, 0.0), df_load(6 * ndf, 0.0);
   double wall[18] = {0.0};
   double umax = 0.0;
-  long long outside = 0;
+  std::vector<unsigned char> outside_flag(ndf, 0);
   for (int s = 0; s < substeps_; ++s) {
     try {
       if (m.impactor) m.impactor->set_spheres(m.bb_states);
@@ -680,7 +684,9 @@ void FixLBFSFreeSurface::advance_fluid()
           df_load[6 * p + k] += ld[p].force[k];
           df_load[6 * p + 3 + k] += ld[p].torque[k];
         }
-      outside = std::max(outside, m.suspension->stats().particles_outside_liquid);
+      const auto &flag = m.suspension->outside_liquid();
+      for (std::size_t p = 0; p < ndf && p < flag.size(); ++p)
+        if (flag[p]) outside_flag[p] = 1;
     }
   }
 
@@ -714,7 +720,7 @@ void FixLBFSFreeSurface::advance_fluid()
   }
 
   // Direct forcing: this rank's nodes on owned and ghost copies, ghosts reverse-communicated.
-  long long out_all = outside;
+  long long out_all = 0;
   if (coupled_bit_) {
     for (std::size_t p = 0; p < ndf; ++p) {
       const int i = m.df_index[p];
@@ -724,7 +730,28 @@ void FixLBFSFreeSurface::advance_fluid()
       }
     }
     comm->reverse_comm_fix(this, 6);
-    MPI_Allreduce(&outside, &out_all, 1, MPI_LONG_LONG, MPI_SUM, world);
+    // Particles with a node outside the liquid: a particle split over ranks counts once.
+    std::vector<double> mine;
+    for (std::size_t p = 0; p < ndf; ++p)
+      if (outside_flag[p]) mine.push_back(static_cast<double>(atom->tag[m.df_index[p]]));
+    const int n = static_cast<int>(mine.size());
+    std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+    int total = 0;
+    for (int p = 0; p < comm->nprocs; ++p) {
+      displs[p] = total;
+      total += counts[p];
+    }
+    std::vector<double> all(total);
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                   MPI_DOUBLE, world);
+    std::sort(all.begin(), all.end());
+    out_all = std::unique(all.begin(), all.end()) - all.begin();
+    if (out_all > 0 && !outside_warned_ && comm->me == 0)
+      error->warning(FLERR, "Fix lb/freesurface: {} coupled_group particle(s) reach out of the "
+                            "liquid at step {} (interface nodes weighted by fill, gas nodes "
+                            "skipped); see output f_{}[29]", out_all, update->ntimestep, id);
+    if (out_all > 0) outside_warned_ = true;
   }
   outputs_[kOutOutside] = static_cast<double>(out_all);
 

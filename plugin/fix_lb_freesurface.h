@@ -88,6 +88,7 @@ class FixLBFSFreeSurface : public Fix {
   bool built_ = false;
   bool units_printed_ = false;
   bool speed_warned_ = false;
+  bool outside_warned_ = false;
   long long lb_steps_ = 0;
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr;    // per-atom hydrodynamic force (3) and torque (3)

@@ -22,3 +22,79 @@ target_compile_definitions(test_fix_lb_lammps PRIVATE LBFS_PLUGIN_PATH="$<TARGET
 add_dependencies(test_fix_lb_lammps lbfsplugin)
 gtest_discover_tests(test_fix_lb_lammps PROPERTIES LABELS "fix" ENVIRONMENT "OMP_NUM_THREADS=1"
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Serial vs mpirun -np 2 / -np 4 on several processor grids (fluid alone: bitwise; with a
+# falling impactor and suspended particles across sub-domain borders: round-off).
+find_program(LBFS_MPIRUN mpirun)
+find_program(LBFS_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
+  add_test(NAME fix_lb_serial_vs_mpi_fluid_bitwise
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_mpi_compare.py $<TARGET_FILE:lmp_lbfs>
+                   $<TARGET_FILE:lbfsplugin> ${here}/in.mpi_fluid 200 0 1e-12
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME fix_lb_serial_vs_mpi_coupled
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_mpi_compare.py $<TARGET_FILE:lmp_lbfs>
+                   $<TARGET_FILE:lbfsplugin> ${here}/in.mpi 200 1e-11 1e-9
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(fix_lb_serial_vs_mpi_fluid_bitwise fix_lb_serial_vs_mpi_coupled
+                       PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
+endif()
+
+# Illegal input stops the run with a message naming the keyword and what is allowed.
+set(good "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5")
+function(lbfs_fix_error name regex args)
+  cmake_parse_arguments(E "" "PZ;NP;EXTRA" "" ${ARGN})
+  if(NOT E_PZ)
+    set(E_PZ 1.0)
+  endif()
+  if(NOT E_EXTRA)
+    set(E_EXTRA "variable lbfs_extra equal 0")    # an empty -var value would swallow -in
+  endif()
+  set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
+          -var pz ${E_PZ} -var args "${args}" -var extra "${E_EXTRA}" -in ${here}/in.error)
+  set(labels fix)
+  if(E_NP)
+    set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np ${E_NP} ${cmd})
+    set(labels "fix;mpi")
+  endif()
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  add_test(NAME fix_lb_error_${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=fail "-DREGEX=${regex}"
+                   "-DNOT_REGEX=LBFS-TEST: run finished"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/error_${name} -P ${run_check})
+  set_tests_properties(fix_lb_error_${name} PROPERTIES LABELS "${labels}")
+endfunction()
+lbfs_fix_error(unknown_keyword
+  "Illegal fix lb/freesurface command: unknown keyword colour \\(allowed: dx nu tau" "${good} colour red")
+lbfs_fix_error(collision
+  "Illegal fix lb/freesurface command: collision mrt \\(allowed: bgk, trt\\)" "${good} collision mrt")
+lbfs_fix_error(wall_on_periodic_axis
+  "Illegal fix lb/freesurface command: walls x noslip: the LAMMPS box is periodic in x" "${good} walls x noslip")
+lbfs_fix_error(periodic_on_wall_axis
+  "Illegal fix lb/freesurface command: walls zlo periodic: the LAMMPS box is not periodic in z \\(allowed: noslip, freeslip\\)"
+  "${good} walls zlo periodic")
+lbfs_fix_error(wall_type
+  "Illegal fix lb/freesurface command: walls zhi sticky \\(allowed types: noslip, freeslip, periodic\\)" "${good} walls zhi sticky")
+lbfs_fix_error(missing_dx "Illegal fix lb/freesurface command: dx is required" "tau 0.8 density 1.0")
+lbfs_fix_error(nu_and_tau "Illegal fix lb/freesurface command: give exactly one of nu or tau"
+  "${good} nu 1.0")
+lbfs_fix_error(tau_range "Illegal fix lb/freesurface command: tau must be > 0.5, got 0.5"
+  "dx 0.2 tau 0.5 density 1.0")
+lbfs_fix_error(substeps "Illegal fix lb/freesurface command: substeps must be >= 1, got 0"
+  "${good} substeps 0")
+lbfs_fix_error(unknown_group "Illegal fix lb/freesurface command: coupled_group nobody is not a group"
+  "${good} coupled_group nobody")
+lbfs_fix_error(box_not_multiple_of_dx "the box length in x \\(4\\) is not a multiple of dx \\(0.3\\)"
+  "dx 0.3 tau 0.8 density 1.0 fill_height 2.5")
+lbfs_fix_error(gravity_too_large "lattice gravity 0.02 > 0.01"
+  "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -4000")
+lbfs_fix_error(particle_outside_liquid
+  "1 coupled_group particle\\(s\\) start outside the liquid" "${good} coupled_group p" PZ 3.5)
+if(LBFS_MPIRUN)
+  lbfs_fix_error(subdomains_off_lattice_planes
+    "the LAMMPS sub-domains do not lie on lattice planes \\(20 x 20 x 22 cells on a 1 x 1 x 2 processor grid\\)"
+    "${good}" NP 2 EXTRA "balance 1.0 z 0.43")
+  lbfs_fix_error(coupled_needs_ghost_velocity
+    "coupled_group on several MPI ranks needs comm_modify vel yes"
+    "${good} coupled_group p" NP 2 EXTRA "comm_modify cutoff 1.0")
+endif()
