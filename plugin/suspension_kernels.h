@@ -510,6 +510,7 @@ struct PairConstants {
   RollingParams rolling;
   LubricationConstants lubrication;
   RepulsionParams repulsion;
+  double inv_lambda = 0.0;     // 1/lambda of the repulsion
   double reach = 0.0;          // PairModel::reach()
   int nhist = 3;               // doubles of history this model uses (reset_history)
 };
@@ -524,6 +525,7 @@ inline PairConstants pair_constants(const PairModel &m, double mu_f)
   c.rolling = m.rolling;
   c.lubrication = lubrication_constants(m.lubrication, mu_f);
   c.repulsion = m.repulsion;
+  c.inv_lambda = 1.0 / m.repulsion.lambda;
   c.reach = m.reach();
   c.nhist = m.rolling.enabled ? 6 : 3;
   return c;
@@ -546,19 +548,22 @@ LBFS_SUSP_INLINE double contact_damping(const PairConstants &c, double meff)
 LBFS_SUSP_INLINE void reset_history(const PairConstants &c, double *history)
 {
   if (!history) return;
-  for (int k = 0; k < c.nhist; ++k) history[k] = 0.0;
+  // unrolled by hand: a loop over the run-time length becomes a memset call per pair
+  history[0] = history[1] = history[2] = 0.0;
+  if (c.nhist == 6) history[3] = history[4] = history[5] = 0.0;
 }
 
 // repulsion force along n and its potential
-LBFS_SUSP_INLINE double repulsion_force_energy(const RepulsionParams &p, double h, double &energy)
+LBFS_SUSP_INLINE double repulsion_force_energy(const RepulsionParams &p, double inv_lambda, double h,
+                                              double &energy)
 {
   if (!p.enabled || h >= p.cut) return 0.0;
   if (h <= 0.0) {
     energy += p.fr * (p.lambda - h);
     return p.fr;
   }
-  const double f = p.fr * std::exp(-h / p.lambda);
-  energy += f * p.lambda;
+  const double f = p.fr * std::exp(-h * inv_lambda);
+  energy += f * p.lambda;    // F_R lambda exp(-h/lambda) without a second exp
   return f;
 }
 
@@ -615,7 +620,7 @@ LBFS_SUSP_INLINE PairOutput evaluate_pair(const PairConstants &c, const PairGeom
   const Vec3 u = in.v1 - in.v2;
 
   if (c.repulsion.enabled) {
-    out.f_repulsion = repulsion_force_energy(c.repulsion, h, out.energy);
+    out.f_repulsion = repulsion_force_energy(c.repulsion, c.inv_lambda, h, out.energy);
     out.f1 = out.f_repulsion * n;
   }
   if (c.lubrication.enabled) {
@@ -657,7 +662,7 @@ LBFS_SUSP_INLINE PairOutput evaluate_wall(const PairConstants &c, const PairGeom
   const Vec3 u = in.v1;
   const Vec3 zero{};
   if (c.repulsion.enabled) {
-    out.f_repulsion = repulsion_force_energy(c.repulsion, h, out.energy);
+    out.f_repulsion = repulsion_force_energy(c.repulsion, c.inv_lambda, h, out.energy);
     out.f1 = out.f_repulsion * n;
   }
   if (c.lubrication.enabled) {
