@@ -227,16 +227,23 @@ double Fluid::total_mass()
     double mb = 0.0;
 #pragma omp parallel for collapse(2) reduction(+ : mb) if (b.ncells() > kOmpMinCells)
     for (int z = 0; z < e.z; ++z)
-      for (int y = 0; y < e.y; ++y)
+      for (int y = 0; y < e.y; ++y) {
+        // Sum per cell, then per row, then rows: adding 19 small PDFs straight onto a large
+        // running total loses ~1e-12 relative, more than the invariant we want to check.
+        double row = 0.0;
         for (int x = 0; x < e.x; ++x) {
           const std::size_t c = b.index(x, y, z);
           const std::uint8_t t = b.type(c);
           if (t == kInterface) {
-            mb += b.mass[c];
+            row += b.mass[c];
           } else if (t == kLiquid) {
-            for (int i = 0; i < kQ; ++i) mb += b.f(i, c);
+            double r = 0.0;
+            for (int i = 0; i < kQ; ++i) r += b.f(i, c);
+            row += r;
           }
         }
+        mb += row;
+      }
     m += mb;
   }
   return halo_->sum(m + pool_);
