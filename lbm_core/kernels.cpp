@@ -299,14 +299,17 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   const Int3 se = b.stride_extent();
   const double *a = b.pdf();
   double *out = b.pdf_next();
-  // Rows (including ghost rows) made only of plain liquid cells.
+  // Per row (ghost rows included): bit 0 = all interior cells plain liquid, bit 1 = the -x ghost
+  // is, bit 2 = the +x ghost is. Walls at the x faces then only push the two end cells of a row
+  // off the fast path, not the whole row.
   std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
 #pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
     const std::uint16_t *fl = b.flags.data() + static_cast<std::size_t>(r) * se.x;
     bool all = true;
-    for (int x = 0; x < se.x; ++x) all = all && fl[x] == kLiquid;
-    row_liquid[r] = all;
+    for (int x = 1; x < se.x - 1; ++x) all = all && fl[x] == kLiquid;
+    row_liquid[r] = static_cast<unsigned char>((all ? 1 : 0) | (fl[0] == kLiquid ? 2 : 0) |
+                                               (fl[se.x - 1] == kLiquid ? 4 : 0));
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
 
@@ -318,24 +321,27 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     reduction(max : um) reduction(|| : bad) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
-      bool fast = true;
-      for (int dz = 0; dz < 3 && fast; ++dz)
-        for (int dy = 0; dy < 3 && fast; ++dy)
-          fast = row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
+      unsigned char bits = 7;
+      for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy) bits &= row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
       const std::size_t base = b.index(0, y, z);
-      if (fast) {
+      // Fast span [lo, hi): cells whose whole neighbourhood is plain liquid.
+      const int lo = (bits & 1) ? ((bits & 2) ? 0 : 1) : e.x;
+      const int hi = (bits & 1) ? ((bits & 4) ? e.x : e.x - 1) : e.x;
+      if (lo < hi) {
         double m = 0.0, u2 = 0.0;
         if (nf)
-          fast_row<true>(b, a, out, base, e.x, p, nf, m, u2);
+          fast_row<true>(b, a, out, base + lo, hi - lo, p, nf, m, u2);
         else
-          fast_row<false>(b, a, out, base, e.x, p, nullptr, m, u2);
+          fast_row<false>(b, a, out, base + lo, hi - lo, p, nullptr, m, u2);
         lm += m;
         um = std::max(um, u2);
         if (!std::isfinite(m) || !std::isfinite(u2)) bad = true;
-        continue;
       }
       KernelStats st;
       for (int x = 0; x < e.x; ++x) {
+        if (x == lo && lo < hi) x = hi;    // skip the fast span
+        if (x >= e.x) break;
         const std::uint8_t t = b.type(base + x);
         if (t == kLiquid || t == kInterface) general_cell(b, a, out, base + x, x, y, z, p, st);
       }
