@@ -498,7 +498,8 @@ void FixLBFSFreeSurface::build_lattice()
     }
     const double top = fill_mode_ == 1 ? (fill_height_ - blo[2]) / h : 0.0;
     const double rg = rho_gas_;
-    const double gz = g_lat_[2];
+    // Along a periodic z the hydrostatic profile cannot close: start uniform there.
+    const double gz = domain->periodicity[2] ? 0.0 : g_lat_[2];
     const int nz = nglobal_[2];
     auto init = [&](lbfs::Int3 g) {
       lbfs::CellInit ci;

@@ -247,3 +247,94 @@ TEST(FixLBFreeSurface, ExtractViscosityAndDensity)
   EXPECT_DOUBLE_EQ(*rho, 2.5);
   EXPECT_EQ(f->extract("nonsense", dim), nullptr);
 }
+
+TEST(FixLBFreeSurface, ImpactorCrossingSurfaceConservesMassAndFillsPerAtomArray)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  // Radius 0.8 (4 cells), bottom 0.1 above the surface, moving down at 2 (lattice 0.01).
+  lmp.cmds({"create_atoms 1 single 2.1 2.05 3.4", "set atom 1 diameter 1.6 density 3.0",
+            "group imp id 1", "velocity imp set 0 0 -2", "fix g imp gravity 20 vector 0 0 -1",
+            "fix nve imp nve/sphere"});
+  lmp.cmd(std::string(fluid_fix) + " bounceback_group imp");
+  lmp.cmd("run 0");
+  const double m0 = lmp.fixv("lb", 25);
+  double worst = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    lmp.cmd("run 50 pre no post no");
+    worst = std::max(worst, std::fabs(lmp.fixv("lb", 25) - m0) / m0);
+  }
+  auto *lmpp = static_cast<LAMMPS_NS::LAMMPS *>(lmp.handle);
+  LAMMPS_NS::Fix *f = lmpp->modify->fix[lmpp->modify->find_fix("lb")];
+  double **pa = f->array_atom;
+  auto **x = static_cast<double **>(lammps_extract_atom(lmp.handle, "x"));
+  const double zb = x[0][2] - 0.8;
+  std::printf("[ impactor through surface ] bottom of sphere at %.3f (surface 2.5), mass max rel "
+              "drift %.2e, Fz global %.6f per-atom %.6f\n", zb, worst, lmp.fixv("lb", 3), pa[0][2]);
+  EXPECT_LT(zb, 2.0);    // it went through the surface
+  EXPECT_LT(worst, 1e-12);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(pa[0][k], lmp.fixv("lb", 1 + k));
+    EXPECT_EQ(pa[0][3 + k], lmp.fixv("lb", 4 + k));
+  }
+  EXPECT_GT(lmp.fixv("lb", 3), 0.0);    // buoyancy and drag push up
+}
+
+TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
+{
+  // dt = 2e-3 with 2 LB substeps is the same lattice as dt = 1e-3 with 1: fields bitwise equal.
+  const std::string fix =
+      "fix lb all lb/freesurface dx 0.2 nu 4.0 density 1.0 gravity 5 0 -20 fill_height 2.5";
+  {
+    Instance a;
+    a.cmds(tank);
+    a.cmd(fix);
+    a.cmd("run 200");
+    a.cmd("write_restart sub1.restart");
+  }
+  {
+    Instance b;
+    b.cmds(tank);
+    b.cmd("timestep 2e-3");
+    b.cmd(fix + " substeps 2");
+    b.cmd("run 100");
+    b.cmd("write_restart sub2.restart");
+  }
+  const std::vector<double> ra = fluid_record("sub1.restart"), rb = fluid_record("sub2.restart");
+  ASSERT_FALSE(ra.empty());
+  ASSERT_EQ(ra.size(), rb.size());
+  double dmax = 0.0;
+  for (std::size_t k = 10; k < ra.size(); ++k) dmax = std::max(dmax, std::fabs(ra[k] - rb[k]));
+  std::printf("[ substeps ] 200 x dt vs 100 x (2 dt, 2 substeps): max |diff| %.3e, LB steps %g %g\n",
+              dmax, ra[7], rb[7]);
+  EXPECT_EQ(dmax, 0.0);
+  EXPECT_EQ(ra[7], rb[7]);
+}
+
+TEST(FixLBFreeSurface, DirectForcedSphereSettlesAtHasimotoVelocity)
+{
+  // Suspended (direct-forced) sphere a = 3 cells in a periodic cube L = 15 cells (L/a = 5),
+  // pushed by F = 40; the fluid gets the opposite force as a uniform body force (so the total
+  // momentum stays zero). Stokes drag with the Hasimoto factor, F = 6 pi mu a_h U_rel K(L/a_h),
+  // with the hydrodynamic radius a_h = 2.578 cells calibrated once for direct forcing at
+  // tau = 1.2 (docs/lbm_core_particles.md); U_rel = U_p (1 + m_p / (rho_f L^3)).
+  Instance lmp;
+  lmp.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
+            "region box block 0 3 0 3 0 3", "create_box 1 box", "timestep 1e-3",
+            "create_atoms 1 single 1.54 1.48 1.53", "set atom 1 diameter 1.2 density 2.0",
+            "group p id 1"});
+  lmp.cmd("fix lb all lb/freesurface dx 0.2 tau 1.2 density 1.0 gravity 0 0 " +
+          std::to_string(40.0 / 27.0) + " coupled_group p");
+  lmp.cmds({"fix push p addforce 0 0 -40", "fix nve p nve/sphere", "variable vz equal vz[1]",
+            "fix av all ave/time 1 2000 3000 v_vz f_lb[3]", "run 3000"});
+  const double up = -lmp.fixv("av", 1);
+  const double mu = (1.2 - 0.5) / 3.0 * 0.04 / 1e-3, ah = 2.578 * 0.2, l = 3.0;
+  const double c = 4.0 * M_PI / 3.0 * std::pow(ah / l, 3);
+  const double k = 1.0 / (1.0 - 1.7601 * std::cbrt(c) + c - 1.5593 * c * c +
+                          3.9799 * std::pow(c, 8.0 / 3.0) - 3.0734 * std::pow(c, 10.0 / 3.0));
+  const double mp = 2.0 * 4.0 / 3.0 * M_PI * 0.6 * 0.6 * 0.6;
+  const double expected = 40.0 / (6.0 * M_PI * mu * ah * k) / (1.0 + mp / 27.0);
+  std::printf("[ settling ] U_p %.6f expected %.6f (%.2f %%), Re %.3f\n", up, expected,
+              100.0 * (up / expected - 1.0), up * 1.2 / mu);
+  EXPECT_NEAR(up / expected, 1.0, 0.05);
+}
