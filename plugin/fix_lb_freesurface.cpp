@@ -609,6 +609,9 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     outputs_[kOutInterface] = static_cast<double>(impl_->fluid->halo().sum(nif));
   }
 
+  // The initial state in the VTK series (step 0 of the first run).
+  if (vtk_every_ > 0 && lb_steps_ == 0 && update->ntimestep % vtk_every_ == 0) write_vtk();
+
   // Suspended particles must start inside the liquid (their centre cell liquid).
   if (coupled_bit_ && lb_steps_ == 0) {
     const int n = count_outside_liquid();

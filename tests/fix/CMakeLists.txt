@@ -90,6 +90,9 @@ lbfs_fix_error(gravity_too_large "lattice gravity 0.02 > 0.01"
   "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -4000")
 lbfs_fix_error(particle_outside_liquid
   "1 coupled_group particle\\(s\\) start outside the liquid" "${good} coupled_group p" PZ 3.5)
+lbfs_fix_error(body_too_fast
+  "a coupled body moves at lattice speed 0.3 \\(Mach 0.52\\) > 0.25 at step 0"
+  "${good} bounceback_group p" EXTRA "velocity p set 0 0 -60")
 if(LBFS_MPIRUN)
   lbfs_fix_error(subdomains_off_lattice_planes
     "the LAMMPS sub-domains do not lie on lattice planes \\(20 x 20 x 22 cells on a 1 x 1 x 2 processor grid\\)"

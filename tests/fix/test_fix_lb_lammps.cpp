@@ -83,7 +83,7 @@ TEST(FixLBFreeSurface, HydrostaticBottomWallForceAndMass)
 {
   Instance lmp;
   lmp.cmds(tank);
-  lmp.cmd(fluid_fix);
+  lmp.cmd(std::string(fluid_fix) + " vtk 300 hydro");
   lmp.cmd("fix av all ave/time 1 200 600 f_lb[21] f_lb[24]");
   lmp.cmd("thermo_style custom step f_lb[25]");
   lmp.cmd("run 0");
@@ -101,6 +101,12 @@ TEST(FixLBFreeSurface, HydrostaticBottomWallForceAndMass)
               m1, std::fabs(m1 - m0) / m0, lmp.fixv("lb", 27));
   EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
   EXPECT_EQ(lmp.fixv("lb", 26), 400.0);    // one interface layer of 20 x 20 cells
+  for (const char *name : {"hydro_0_b0.vti", "hydro_300_b0.vti", "hydro_600_b0.vti"}) {
+    std::ifstream vti(name);
+    std::string head;
+    std::getline(vti, head);
+    EXPECT_NE(head.find("<?xml"), std::string::npos) << name;
+  }
 }
 
 TEST(FixLBFreeSurface, MassConservedWhileSloshing)
