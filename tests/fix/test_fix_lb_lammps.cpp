@@ -344,3 +344,43 @@ TEST(FixLBFreeSurface, DirectForcedSphereSettlesAtHasimotoVelocity)
               100.0 * (up / expected - 1.0), up * 1.2 / mu);
   EXPECT_NEAR(up / expected, 1.0, 0.05);
 }
+
+// Dam break: a liquid column from a region collapses (BGK, no-slip walls).
+static double dam_break(const std::string &walls, double *n0, double *n1, double *umax, double *m0)
+{
+  Instance lmp;
+  lmp.cmds({"units lj", "atom_style sphere", "boundary f p f", "region box block 0 4 0 0.8 0 3",
+            "create_box 1 box", "timestep 1e-3", "region column block 0 1 INF INF 0 2"});
+  lmp.cmd("fix lb all lb/freesurface dx 0.2 nu 2.0 density 1.0 gravity 0 0 -20 region column "
+          "collision bgk " + walls);
+  lmp.cmd("run 0");
+  *m0 = lmp.fixv("lb", 25);
+  *n0 = lmp.fixv("lb", 26);
+  lmp.cmd("run 400");
+  *n1 = lmp.fixv("lb", 26);
+  *umax = lmp.fixv("lb", 27);
+  const double m1 = lmp.fixv("lb", 25);
+  std::printf("[ dam break %s ] mass %.12g -> %.12g (rel %.2e), interface cells %g -> %g, "
+              "max speed %.4f\n", walls.c_str(), *m0, m1, std::fabs(m1 - *m0) / *m0, *n0, *n1,
+              *umax);
+  return std::fabs(m1 - *m0) / *m0;
+}
+
+TEST(FixLBFreeSurface, RegionColumnCollapsesConservingMass)
+{
+  double n0, n1, umax, m0;
+  const double drift = dam_break("walls x noslip", &n0, &n1, &umax, &m0);
+  // The column (5 x 4 x 10 cells) starts at the atmosphere density 1: mass 200 dx^3.
+  EXPECT_NEAR(m0, 200 * 0.008, 1e-12);
+  EXPECT_LT(drift, 1e-12);
+  EXPECT_GT(umax, 1e-3);    // it moves
+}
+
+// Known lbm_core issue (reported to its owner): free-slip walls touching a free surface do not
+// conserve mass (measured +0.8 % over 400 steps with free-slip side walls, -0.8 % with a
+// free-slip bottom); a liquid-filled box with free-slip walls does. Enable once fixed.
+TEST(FixLBFreeSurface, DISABLED_FreeSlipWallsConserveMassWithFreeSurface)
+{
+  double n0, n1, umax, m0;
+  EXPECT_LT(dam_break("walls x freeslip zlo freeslip", &n0, &n1, &umax, &m0), 1e-12);
+}
