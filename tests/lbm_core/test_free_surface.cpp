@@ -7,6 +7,8 @@
 
 #include <cstdio>
 
+#include <omp.h>
+
 namespace lbfs {
 namespace {
 
@@ -223,6 +225,49 @@ TEST(Decomposition, FreeSurfaceFieldsIndependentOfSplit)
     EXPECT_EQ(type_diff, 0);
     EXPECT_LT(dmax, 1e-13);
   }
+}
+
+}    // namespace
+}    // namespace lbfs
+
+namespace lbfs {
+namespace {
+
+TEST(Decomposition, FieldsIndependentOfThreadCount)
+{
+  // A block above the OpenMP threshold (kOmpMinCells) run with 1 and 2 threads: the sweeps
+  // write disjoint cells and gather in a fixed order, so the fields must be identical.
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    FluidParams p;
+    p.tau = 0.55;
+    p.gravity = {0.0, 0.0, -1e-4};
+    auto fluid = Fluid::make_local(test::box(48, 32, 28, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip), p);
+    fluid->initialize([](Int3 c) {
+      CellInit ci;
+      ci.type = (c.x < 20 && c.z < 20 - (c.y % 4)) ? kLiquid : kGas;
+      return ci;
+    });
+    FreeSurfaceStepper st(*fluid);
+    for (int s = 0; s < 60; ++s) st.step();
+    std::vector<CellSample> out;
+    fluid->for_each_cell([&](Int3, const CellSample &s) { out.push_back(s); });
+    return out;
+  };
+  const int saved = omp_get_max_threads();
+  const auto a = run(1);
+  const auto b = run(2);
+  omp_set_num_threads(saved);
+  ASSERT_EQ(a.size(), b.size());
+  double dmax = 0.0;
+  int type_diff = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    type_diff += a[k].type != b[k].type;
+    dmax = std::max({dmax, std::abs(a[k].rho - b[k].rho), std::abs(a[k].fill - b[k].fill), std::abs(a[k].u[2] - b[k].u[2])});
+  }
+  std::printf("[ measured ] 1 vs 2 threads: %d type differences, max field difference %.2e\n", type_diff, dmax);
+  EXPECT_EQ(type_diff, 0);
+  EXPECT_LT(dmax, 1e-13);    // the pool share is the only order-dependent sum
 }
 
 }    // namespace
