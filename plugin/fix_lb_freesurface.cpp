@@ -94,8 +94,21 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + n >= narg)
       error->all(FLERR, "Illegal fix lb/freesurface command: {} needs {}", kw, what);
   };
+  // Numbers are checked here so that the message names the keyword.
+  auto number = [&](const char *kw, const char *s) {
+    if (!utils::is_double(s))
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects a number, got '{}'", kw,
+                 s);
+    return utils::numeric(FLERR, s, false, lmp);
+  };
+  auto integer = [&](const char *kw, const char *s) {
+    if (!utils::is_integer(s))
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects an integer, got '{}'",
+                 kw, s);
+    return utils::inumeric(FLERR, s, false, lmp);
+  };
   auto positive = [&](const char *kw, const char *s, const char *what) {
-    const double v = utils::numeric(FLERR, s, false, lmp);
+    const double v = number(kw, s);
     if (!(v > 0.0) || !std::isfinite(v))
       error->all(FLERR, "Illegal fix lb/freesurface command: {} must be {}, got {}", kw, what, s);
     return v;
@@ -115,7 +128,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (kw == "tau") {
       need(iarg, 1, "tau", "a relaxation time (lattice units, > 0.5)");
-      tau_in_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      tau_in_ = number("tau", arg[iarg + 1]);
       if (!(tau_in_ > 0.5))
         error->all(FLERR, "Illegal fix lb/freesurface command: tau must be > 0.5, got {}",
                    arg[iarg + 1]);
@@ -132,7 +145,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
     } else if (kw == "gravity") {
       need(iarg, 3, "gravity", "three components gx gy gz (length/time^2)");
       for (int d = 0; d < 3; ++d) {
-        gravity_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+        gravity_[d] = number("gravity", arg[iarg + 1 + d]);
         if (!std::isfinite(gravity_[d]))
           error->all(FLERR, "Illegal fix lb/freesurface command: gravity components must be "
                             "finite numbers");
@@ -140,7 +153,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       iarg += 4;
     } else if (kw == "fill_height") {
       need(iarg, 1, "fill_height", "a z coordinate (length units) of the initial surface");
-      fill_height_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      fill_height_ = number("fill_height", arg[iarg + 1]);
       fill_mode_ = 1;
       iarg += 2;
     } else if (kw == "region") {
@@ -185,7 +198,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (kw == "vtk") {
       need(iarg, 2, "vtk", "N (steps, >= 0) and a file prefix");
-      vtk_every_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      vtk_every_ = integer("vtk", arg[iarg + 1]);
       if (vtk_every_ < 0)
         error->all(FLERR, "Illegal fix lb/freesurface command: vtk N must be >= 0, got {}",
                    arg[iarg + 1]);
@@ -193,14 +206,14 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       iarg += 3;
     } else if (kw == "substeps") {
       need(iarg, 1, "substeps", "the number of LB steps per MD step (integer >= 1)");
-      substeps_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      substeps_ = integer("substeps", arg[iarg + 1]);
       if (substeps_ < 1)
         error->all(FLERR, "Illegal fix lb/freesurface command: substeps must be >= 1, got {}",
                    arg[iarg + 1]);
       iarg += 2;
     } else if (kw == "max_speed") {
       need(iarg, 1, "max_speed", "a lattice speed in (0, 0.25]");
-      max_speed_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      max_speed_ = number("max_speed", arg[iarg + 1]);
       if (!(max_speed_ > 0.0 && max_speed_ <= 0.25))
         error->all(FLERR, "Illegal fix lb/freesurface command: max_speed must lie in "
                           "(0, 0.25], got {}", arg[iarg + 1]);

@@ -75,6 +75,12 @@ lbfs_fix_error(periodic_on_wall_axis
   "${good} walls zlo periodic")
 lbfs_fix_error(wall_type
   "Illegal fix lb/freesurface command: walls zhi sticky \\(allowed types: noslip, freeslip, periodic\\)" "${good} walls zhi sticky")
+lbfs_fix_error(not_a_number
+  "Illegal fix lb/freesurface command: dx expects a number, got 'fine'" "dx fine tau 0.8 density 1")
+lbfs_fix_error(not_an_integer
+  "Illegal fix lb/freesurface command: substeps expects an integer, got '2.5'" "${good} substeps 2.5")
+lbfs_fix_error(missing_value
+  "Illegal fix lb/freesurface command: gravity needs three components gx gy gz" "${good} gravity 0 0")
 lbfs_fix_error(missing_dx "Illegal fix lb/freesurface command: dx is required" "tau 0.8 density 1.0")
 lbfs_fix_error(nu_and_tau "Illegal fix lb/freesurface command: give exactly one of nu or tau"
   "${good} nu 1.0")
@@ -101,3 +107,17 @@ if(LBFS_MPIRUN)
     "coupled_group on several MPI ranks needs comm_modify vel yes"
     "${good} coupled_group p" NP 2 EXTRA "comm_modify cutoff 1.0")
 endif()
+
+# The example inputs (examples/hydrostatic), slow: label long.
+add_test(NAME fix_lb_example_hydrostatic
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCMD=$<TARGET_FILE:lmp_lbfs>;-log;none;-nocite;-var;lbfs_plugin;$<TARGET_FILE:lbfsplugin>;-in;${CMAKE_SOURCE_DIR}/examples/hydrostatic/in.hydrostatic"
+                 -DEXPECT=ok "-DREGEX=\n +2000 2 [-0-9.e]+ -3(19\\.9[5-9]|20\\.0[0-5])[0-9]* -320 320\\.06 1600 "
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/example_hydrostatic -P ${run_check})
+add_test(NAME fix_lb_example_drop
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCMD=$<TARGET_FILE:lmp_lbfs>;-log;none;-nocite;-var;lbfs_plugin;$<TARGET_FILE:lbfsplugin>;-in;${CMAKE_SOURCE_DIR}/examples/hydrostatic/in.drop"
+                 -DEXPECT=ok "-DREGEX=\n +3000 3 [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ 320\\.06 "
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/example_drop -P ${run_check})
+set_tests_properties(fix_lb_example_hydrostatic fix_lb_example_drop PROPERTIES
+                     LABELS "fix;long" ENVIRONMENT "OMP_NUM_THREADS=1")
