@@ -36,8 +36,13 @@ if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
            COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_mpi_compare.py $<TARGET_FILE:lmp_lbfs>
                    $<TARGET_FILE:lbfsplugin> ${here}/in.mpi 200 1e-11 1e-9
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # A restart written on N ranks continues on M ranks like the serial run.
+  add_test(NAME fix_lb_restart_across_rank_counts
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_restart_ranks.py $<TARGET_FILE:lmp_lbfs>
+                   $<TARGET_FILE:lbfsplugin> ${here}/in.restart_ranks 1e-11
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fix_lb_serial_vs_mpi_fluid_bitwise fix_lb_serial_vs_mpi_coupled
-                       PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
+                       fix_lb_restart_across_rank_counts PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
 endif()
 
 # Illegal input stops the run with a message naming the keyword and what is allowed.
