@@ -364,11 +364,11 @@ void FixLBFSFreeSurface::init()
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix lb/freesurface does not support run_style respa");
 
-  const double tau_before = tau_;
   compute_units();
-  if (built_ && tau_ != tau_before)
+  if (built_ && dt_lb_ != dt_lb_built_)
     error->all(FLERR, "Fix lb/freesurface: the time step changed after the lattice was built "
-                      "(tau {} -> {}); keep timestep fixed or use tau", tau_before, tau_);
+                      "(LB step {} -> {}); the lattice units are fixed once the fluid exists",
+               dt_lb_built_, dt_lb_);
   if (!(tau_ > 0.5))
     error->all(FLERR, "Fix lb/freesurface: tau = {} must be > 0.5 (lattice nu = {})", tau_,
                nu_lat_);
@@ -473,6 +473,7 @@ void FixLBFSFreeSurface::build_lattice()
     m.domain.faces[f] = face_type_[f] == kFacePeriodic
         ? lbfs::FaceType::kPeriodic
         : (face_type_[f] == kFaceNoSlip ? lbfs::FaceType::kNoSlip : lbfs::FaceType::kFreeSlip);
+  dt_lb_built_ = dt_lb_;
   m.params.tau = tau_;
   m.params.collision = collision_ == 0 ? lbfs::Collision::kBgk : lbfs::Collision::kTrt;
   m.params.gravity = {g_lat_[0], g_lat_[1], g_lat_[2]};

@@ -86,6 +86,7 @@ class FixLBFSFreeSurface : public Fix {
   int nglobal_[3] = {0, 0, 0};
   int my_offset_[3] = {0, 0, 0}, my_extent_[3] = {0, 0, 0};
   bool built_ = false;
+  double dt_lb_built_ = 0.0;    // LB step the lattice was built with
   bool units_printed_ = false;
   bool speed_warned_ = false;
   bool outside_warned_ = false;

@@ -48,7 +48,10 @@ endif()
 # Illegal input stops the run with a message naming the keyword and what is allowed.
 set(good "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5")
 function(lbfs_fix_error name regex args)
-  cmake_parse_arguments(E "" "PZ;NP;EXTRA" "" ${ARGN})
+  cmake_parse_arguments(E "" "PZ;NP;EXTRA;DT2" "" ${ARGN})
+  if(NOT E_DT2)
+    set(E_DT2 1e-3)
+  endif()
   if(NOT E_PZ)
     set(E_PZ 1.0)
   endif()
@@ -56,7 +59,7 @@ function(lbfs_fix_error name regex args)
     set(E_EXTRA "variable lbfs_extra equal 0")    # an empty -var value would swallow -in
   endif()
   set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
-          -var pz ${E_PZ} -var args "${args}" -var extra "${E_EXTRA}" -in ${here}/in.error)
+          -var pz ${E_PZ} -var dt2 ${E_DT2} -var args "${args}" -var extra "${E_EXTRA}" -in ${here}/in.error)
   set(labels fix)
   if(E_NP)
     set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np ${E_NP} ${cmd})
@@ -101,6 +104,9 @@ lbfs_fix_error(gravity_too_large "lattice gravity 0.02 > 0.01"
   "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -4000")
 lbfs_fix_error(particle_outside_liquid
   "1 coupled_group particle\\(s\\) start outside the liquid" "${good} coupled_group p" PZ 3.5)
+lbfs_fix_error(timestep_changed
+  "the time step changed after the lattice was built \\(LB step 0.001 -> 0.002\\)"
+  "${good}" DT2 2e-3)
 lbfs_fix_error(body_too_fast
   "a coupled body moves at lattice speed 0.3 \\(Mach 0.52\\) > 0.25 at step 0"
   "${good} bounceback_group p" EXTRA "velocity p set 0 0 -60")
