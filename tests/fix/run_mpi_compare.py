@@ -37,7 +37,9 @@ def fluid_record(path):
 
 
 def run(np_, grid):
-    name = f"mpi_np{np_}_{grid[0]}{grid[1]}{grid[2]}"
+    # Unique per input: the tests of this folder run concurrently in one directory.
+    tag = os.path.basename(inp).replace(".", "_")
+    name = f"{tag}_np{np_}_{grid[0]}{grid[1]}{grid[2]}"
     cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_), lmp, "-log",
            "none", "-nocite", "-var", "lbfs_plugin", plugin, "-var", "px", str(grid[0]), "-var",
            "py", str(grid[1]), "-var", "pz", str(grid[2]), "-var", "nsteps", nsteps, "-var",
