@@ -8,13 +8,16 @@ add_library(lbm_core STATIC
   liquid_stepper.cpp
   free_surface_stepper.cpp
   vtk_writer.cpp
+  halo_exchange_mpi.cpp
   particles_moving_spheres.cpp
   particles_direct_forcing.cpp
 )
 set_target_properties(lbm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lbm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(lbm_core PUBLIC cxx_std_17)
-target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE lbfs_warnings)
+# halo_exchange_mpi.h includes mpi.h: C bindings only (the C++ ones need an extra library).
+target_compile_definitions(lbm_core PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen MPI::MPI_C PRIVATE lbfs_warnings)
 # The stream-collide kernel is memory bound; -O3 lets GCC vectorise the fused row loop.
 target_compile_options(lbm_core PRIVATE $<$<CONFIG:Release>:-O3>)
 if(LBFS_NATIVE)

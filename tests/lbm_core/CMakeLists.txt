@@ -16,6 +16,19 @@ gtest_discover_tests(lbm_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(lbm_core_long_tests test_long.cpp)
 target_link_libraries(lbm_core_long_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_long_tests PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+# MpiCartHaloExchange against one block, under mpirun with 2 and 4 ranks (label mpi).
+add_executable(lbm_core_mpi_tests test_mpi.cpp)
+target_link_libraries(lbm_core_mpi_tests PRIVATE lbm_core GTest::gtest MPI::MPI_C lbfs_warnings)
+find_program(LBFS_LBM_MPIEXEC NAMES mpiexec mpirun)
+if(LBFS_LBM_MPIEXEC)
+  foreach(np 2 4)
+    add_test(NAME lbm_core_mpi_np${np}
+             COMMAND ${LBFS_LBM_MPIEXEC} --oversubscribe -np ${np} $<TARGET_FILE:lbm_core_mpi_tests>)
+    set_tests_properties(lbm_core_mpi_np${np} PROPERTIES LABELS "mpi" TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+endif()
+
 # Particle-coupling tests (another engineer's folder) join when present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/particles/CMakeLists.txt)
   add_subdirectory(particles)
