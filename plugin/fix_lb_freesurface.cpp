@@ -673,8 +673,17 @@ void FixLBFSFreeSurface::advance_fluid()
   std::vector<unsigned char> outside_flag(ndf, 0);
   for (int s = 0; s < substeps_; ++s) {
     try {
-      if (m.impactor) m.impactor->set_spheres(m.bb_states);
-      if (m.suspension) m.suspension->set_particles(m.df_states);
+      // Substep s of n: the bodies move on a straight line at v(t + dt/2) and reach x(t + dt)
+      // in the last substep (v_lat is in cells per LB step).
+      const double back = static_cast<double>(substeps_ - 1 - s);
+      auto at_substep = [back](std::vector<lbfs::SphereState> st) {
+        if (back != 0.0)
+          for (lbfs::SphereState &b : st)
+            for (int k = 0; k < 3; ++k) b.x[k] -= back * b.v[k];
+        return st;
+      };
+      if (m.impactor) m.impactor->set_spheres(at_substep(m.bb_states));
+      if (m.suspension) m.suspension->set_particles(at_substep(m.df_states));
       m.stepper->step();
     } catch (lbfs::UnstableError &e) {
       error->one(FLERR, "Fix lb/freesurface: the fluid became unstable at LB step {} "

@@ -384,3 +384,33 @@ TEST(FixLBFreeSurface, DISABLED_FreeSlipWallsConserveMassWithFreeSurface)
   double n0, n1, umax, m0;
   EXPECT_LT(dam_break("walls x freeslip zlo freeslip", &n0, &n1, &umax, &m0), 1e-12);
 }
+
+TEST(FixLBFreeSurface, SubstepsWithImpactorTrackSmallerTimeStep)
+{
+  // An impactor entering the liquid: dt = 2e-3 with 2 substeps (the body moves v dt_LB per LB
+  // step) against dt = 1e-3 with 1 substep; the lattice is the same, only the MD step differs.
+  double z[2], vz[2], mass[2][2];
+  for (int run = 0; run < 2; ++run) {
+    Instance lmp;
+    lmp.cmds(tank);
+    lmp.cmd(run == 0 ? "timestep 1e-3" : "timestep 2e-3");
+    lmp.cmds({"create_atoms 1 single 2.1 2.05 3.4", "set atom 1 diameter 1.6 density 3.0",
+              "group imp id 1", "velocity imp set 0 0 -2", "fix g imp gravity 20 vector 0 0 -1",
+              "fix nve imp nve/sphere"});
+    lmp.cmd(std::string(fluid_fix) + " bounceback_group imp substeps " + (run == 0 ? "1" : "2"));
+    lmp.cmd("run 0");
+    mass[run][0] = lmp.fixv("lb", 25);
+    lmp.cmd(run == 0 ? "run 400" : "run 200");
+    mass[run][1] = lmp.fixv("lb", 25);
+    auto **x = static_cast<double **>(lammps_extract_atom(lmp.handle, "x"));
+    auto **v = static_cast<double **>(lammps_extract_atom(lmp.handle, "v"));
+    z[run] = x[0][2];
+    vz[run] = v[0][2];
+  }
+  std::printf("[ substeps + impactor ] z %.6f vs %.6f, vz %.6f vs %.6f, mass drift %.2e %.2e\n",
+              z[0], z[1], vz[0], vz[1], std::fabs(mass[0][1] / mass[0][0] - 1),
+              std::fabs(mass[1][1] / mass[1][0] - 1));
+  EXPECT_NEAR(z[1], z[0], 2e-3);
+  EXPECT_NEAR(vz[1] / vz[0], 1.0, 1e-2);
+  EXPECT_LT(std::fabs(mass[1][1] / mass[1][0] - 1), 1e-12);
+}
