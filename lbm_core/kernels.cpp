@@ -212,9 +212,10 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     }
     // Solid neighbour: global coordinates of the source tell box walls from inner solids.
     const int gs[3] = {off.x + lx - kCx[i], off.y + ly - kCy[i], off.z + lz - kCz[i]};
+    // Only wall axes count: beyond a periodic face the ghost is an image of an inner cell.
     int outside = 0;
     for (int d = 0; d < 3; ++d)
-      if (gs[d] < 0 || gs[d] >= dom.size[d]) outside |= 1 << d;
+      if (!dom.periodic(d) && (gs[d] < 0 || gs[d] >= dom.size[d])) outside |= 1 << d;
     const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
     if (ts == kFreeSlipWall && outside) {
       // Specular reflection: mirror the free-slip axes back onto our own plane.

@@ -147,6 +147,74 @@ TEST(FreeSlip, ChannelAcceleratesWithoutDrag)
   EXPECT_NEAR(stepper.stats().wall_force[kZm][0], 0.0, 1e-13);
 }
 
+TEST(Obstacles, ChannelOfObstacleCellsMatchesWallFaces)
+{
+  // The same Poiseuille channel built from kObstacle layers inside a box periodic everywhere:
+  // inner bounce-back must reproduce the wall-face channel, and in steady state the obstacles
+  // carry the whole body force (global momentum balance; the gauge part cancels).
+  const int h = 12;
+  FluidParams p;
+  p.tau = 0.9;
+  p.gravity = {2e-6, 0.0, 0.0};
+  auto walls = Fluid::make_local(box(3, 2, h, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  auto obst = Fluid::make_local(box(3, 2, h + 2, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  walls->initialize([&](Int3) { return CellInit{}; });
+  obst->initialize([&](Int3 c) {
+    CellInit ci;
+    ci.type = (c.z == 0 || c.z == h + 1) ? kObstacle : kLiquid;
+    return ci;
+  });
+  LiquidStepper sw(*walls), so(*obst);
+  for (int s = 0; s < static_cast<int>(6.0 * h * h / p.viscosity()); ++s) {
+    sw.step();
+    so.step();
+  }
+  double worst = 0.0;
+  for (int z = 0; z < h; ++z)
+    worst = std::max(worst, std::abs(obst->sample({1, 1, z + 1}).u[0] - walls->sample({1, 1, z}).u[0]));
+  const double body = p.rho0 * p.gravity[0] * 3 * 2 * h;
+  const double face = sw.stats().wall_force[kZm][0] + sw.stats().wall_force[kZp][0];
+  std::printf("[ measured ] obstacle channel: max |u_obst - u_walls| %.2e, obstacle force %.9e, face force %.9e, "
+              "body force %.9e\n", worst, so.stats().obstacle_force[0], face, body);
+  EXPECT_LT(worst, 1e-15);
+  EXPECT_NEAR(so.stats().obstacle_force[0] / body, 1.0, 1e-9);    // e^-59 transient left
+  EXPECT_NEAR(face / body, 1.0, 1e-9);
+}
+
+TEST(MovingSolid, CouetteFromLaddTermIsLinear)
+{
+  // A kMovingSolid layer moving at U over a resting one: bounce-back with the Ladd term gives
+  // the exact linear Couette profile u = U (z + 1/2) / H (walls half-way), and the per-node
+  // solid force of the moving layer is the viscous stress rho nu U / H per cell.
+  const int h = 10;
+  const double u_wall = 0.01;
+  FluidParams p;
+  p.tau = 0.8;
+  auto fluid = Fluid::make_local(box(2, 2, h + 1, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  fluid->enable_moving_solids();
+  for (Block &b : fluid->blocks())
+    for (std::size_t n = 0; n < b.ncells(); ++n) b.solid_velocity[n] = u_wall;    // x component
+  fluid->initialize([&](Int3 c) {
+    CellInit ci;
+    ci.type = c.z == h ? kMovingSolid : kLiquid;
+    return ci;
+  });
+  LiquidStepper st(*fluid);
+  for (int s = 0; s < static_cast<int>(6.0 * h * h / p.viscosity()); ++s) st.step();
+  double worst = 0.0;
+  for (int z = 0; z < h; ++z)
+    worst = std::max(worst, std::abs(fluid->sample({0, 0, z}).u[0] - u_wall * (z + 0.5) / h));
+  const Block &b = fluid->blocks()[0];
+  double fx = 0.0;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 2; ++x) fx += b.solid_force[b.index(x, y, h)];
+  const double stress = p.rho0 * p.viscosity() * u_wall / h * 4;    // 4 cells of the layer
+  std::printf("[ measured ] Couette: max |u - exact| %.2e (U = %.2e), solid force %.6e vs -%.6e\n", worst, u_wall,
+              fx, stress);
+  EXPECT_LT(worst, 1e-12);    // exact (linear profile) up to the decayed transient
+  EXPECT_NEAR(fx / -stress, 1.0, 1e-6);              // the fluid drags the moving wall back
+}
+
 TEST(Validation, BadParametersThrow)
 {
   FluidParams p;
