@@ -44,8 +44,10 @@ const char *const kFaceTypeNames[3] = {"periodic", "noslip", "freeslip"};
 // Layout of the restart record (doubles): a header, then per cell in global order (x fastest)
 // kCellRecord values: 19 PDFs of the current grid, flag word, fill, mass, macro (4), excess (4).
 constexpr double kRestartMagic = 20211205.0;
-constexpr double kRestartVersion = 1.0;
-constexpr int kHeader = 10;
+constexpr double kRestartVersion = 2.0;
+// Header: magic, version, nx, ny, nz, values per cell, pool, LB steps, tau, header length,
+// then the output vector of the last step (so thermo after a restart continues seamlessly).
+constexpr int kHeader = 10 + FixLBFSFreeSurface::kNumOutputs;
 constexpr int kCellRecord = lbfs::d3q19::kQ + 1 + 1 + 1 + 4 + 4;
 
 // Output vector indices (0-based here, 1-based in the docs).
@@ -994,7 +996,7 @@ void FixLBFSFreeSurface::write_restart(FILE *fp)
 {
   if (!built_) {    // no fluid yet: write a header-only record
     if (comm->me == 0) {
-      double hdr[kHeader] = {kRestartMagic, kRestartVersion, 0, 0, 0, 0, 0, 0, 0, 0};
+      double hdr[kHeader] = {kRestartMagic, kRestartVersion, 0, 0, 0, 0, 0, 0, 0, kHeader};
       int size = kHeader * sizeof(double);
       fwrite(&size, sizeof(int), 1, fp);
       fwrite(hdr, sizeof(double), kHeader, fp);
@@ -1049,7 +1051,8 @@ void FixLBFSFreeSurface::write_restart(FILE *fp)
   out[6] = pool;
   out[7] = static_cast<double>(lb_steps_);
   out[8] = tau_;
-  out[9] = 0.0;
+  out[9] = kHeader;
+  for (int q = 0; q < kNumOutputs; ++q) out[10 + q] = outputs_[q];
   for (int p = 0; p < nprocs; ++p) {
     const lbfs::Int3 o = boxes[p][0], ex = boxes[p][1];
     const double *src = gathered.data() + displs[p];
@@ -1077,6 +1080,9 @@ void FixLBFSFreeSurface::restart(char *buf)
   const long long n = static_cast<long long>(d[2]) * static_cast<long long>(d[3]) *
                       static_cast<long long>(d[4]);
   if (n == 0) return;    // written before the first run: nothing to restore
+  if (static_cast<int>(d[9]) != kHeader)
+    error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}",
+               d[9], kHeader);
   if (static_cast<int>(d[5]) != kCellRecord)
     error->all(FLERR, "Fix lb/freesurface: restart record has {} values per cell, expected {}",
                d[5], kCellRecord);
@@ -1115,6 +1121,7 @@ void FixLBFSFreeSurface::restore_state()
       }
   fl.pool_ref() = comm->me == 0 ? d[6] : 0.0;
   lb_steps_ = static_cast<long long>(d[7]);
+  for (int k = 0; k < kNumOutputs; ++k) outputs_[k] = d[10 + k];
   for (lbfs::Field f : {lbfs::Field::kFlags, lbfs::Field::kPdf, lbfs::Field::kFill,
                         lbfs::Field::kMass, lbfs::Field::kMacro, lbfs::Field::kExcess})
     fl.halo().exchange(f);

@@ -33,7 +33,8 @@ def fluid_record(path):
         sys.exit(f"no lb/freesurface record in {path}")
     h = struct.unpack_from("<10d", b, i)
     n = int(h[2] * h[3] * h[4] * h[5])
-    return struct.unpack_from(f"<{10 + n}d", b, i)
+    # the cells only: the header also holds the last outputs (MPI reductions: round-off)
+    return struct.unpack_from(f"<{n}d", b, i + 8 * int(h[9]))
 
 
 def run(np_, grid):

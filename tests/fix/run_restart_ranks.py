@@ -27,7 +27,7 @@ def record(path):
     b = open(path, "rb").read()
     i = b.find(struct.pack("<d", 20211205.0))
     h = struct.unpack_from("<10d", b, i)
-    return struct.unpack_from(f"<{10 + int(h[2] * h[3] * h[4] * h[5])}d", b, i)
+    return struct.unpack_from(f"<{int(h[2] * h[3] * h[4] * h[5])}d", b, i + 8 * int(h[9]))
 
 
 def chain(np_write, np_read):

@@ -47,7 +47,8 @@ struct Instance {
   double var(const char *name) { return lammps_get_thermo(handle, name); }
 };
 
-// The fluid record of a restart file (after the lb/freesurface magic number): header + cells.
+// The fluid record of a restart file (from the lb/freesurface magic number): header + cells;
+// header[9] is the header length.
 std::vector<double> fluid_record(const std::string &path)
 {
   std::ifstream in(path, std::ios::binary);
@@ -58,7 +59,8 @@ std::vector<double> fluid_record(const std::string &path)
   if (at == std::string::npos) return {};
   double hdr[10];
   std::memcpy(hdr, bytes.data() + at, sizeof hdr);
-  const std::size_t n = 10 + static_cast<std::size_t>(hdr[2] * hdr[3] * hdr[4] * hdr[5]);
+  const std::size_t n = static_cast<std::size_t>(hdr[9]) +
+                        static_cast<std::size_t>(hdr[2] * hdr[3] * hdr[4] * hdr[5]);
   std::vector<double> out(n);
   std::memcpy(out.data(), bytes.data() + at, n * sizeof(double));
   return out;
@@ -193,7 +195,7 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
       "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0",
       "group imp id 1", "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
   const std::string fix = std::string(fluid_fix) + " gravity 3 0 -20 bounceback_group imp";
-  std::vector<double> out_a, out_b;
+  std::vector<double> out_a, out_b, out_half;
   {
     Instance a;    // uninterrupted: run 200
     a.cmds(tank);
@@ -211,6 +213,7 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
     b.cmd("run 60");
     b.cmd("run 40");
     b.cmd("write_restart half.restart");
+    for (int i = 1; i <= 29; ++i) out_half.push_back(b.fixv("lb", i));
   }
   {
     Instance c;
@@ -218,6 +221,8 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
     c.cmd(fix);
     c.cmd("fix g imp gravity 20 vector 0 0 -1");
     c.cmd("fix nve imp nve/sphere");
+    c.cmd("run 0 post no");
+    for (int i = 1; i <= 29; ++i) EXPECT_EQ(c.fixv("lb", i), out_half[i - 1]) << "output " << i;
     c.cmd("run 100");
     c.cmd("write_restart cont.restart");
     for (int i = 1; i <= 29; ++i) out_b.push_back(c.fixv("lb", i));
@@ -310,7 +315,8 @@ TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
   ASSERT_FALSE(ra.empty());
   ASSERT_EQ(ra.size(), rb.size());
   double dmax = 0.0;
-  for (std::size_t k = 10; k < ra.size(); ++k) dmax = std::max(dmax, std::fabs(ra[k] - rb[k]));
+  for (std::size_t k = static_cast<std::size_t>(ra[9]); k < ra.size(); ++k)
+    dmax = std::max(dmax, std::fabs(ra[k] - rb[k]));
   std::printf("[ substeps ] 200 x dt vs 100 x (2 dt, 2 substeps): max |diff| %.3e, LB steps %g %g\n",
               dmax, ra[7], rb[7]);
   EXPECT_EQ(dmax, 0.0);
