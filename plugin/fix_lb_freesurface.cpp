@@ -376,10 +376,11 @@ void FixLBFSFreeSurface::init()
                nu_lat_);
   if (tau_ < 0.51)
     error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} is close to 0.5; BGK/TRT become "
-                          "unstable (increase nu, dx or substeps)", tau_);
+                          "unstable (tau = 1/2 + 3 nu dt_LB/dx^2: increase nu, decrease dx or "
+                          "substeps)", tau_);
   if (tau_ > 2.0)
     error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} > 2 loses accuracy at walls "
-                          "(decrease nu or increase substeps... or dx)", tau_);
+                          "(decrease nu, increase dx or substeps)", tau_);
   const double glat = std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] +
                                 g_lat_[2] * g_lat_[2]);
   if (glat > 0.01)
