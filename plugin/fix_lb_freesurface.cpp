@@ -51,16 +51,16 @@ constexpr int kHeader = 10 + FixLBFSFreeSurface::kNumOutputs;
 constexpr int kCellRecord = lbfs::d3q19::kQ + 1 + 1 + 1 + 4 + 4;
 
 // Output vector indices (0-based here, 1-based in the docs).
-constexpr int kOutBodyForce = 0;     // 3
-constexpr int kOutBodyTorque = 3;    // 3
-constexpr int kOutWallForce = 6;     // 18: face-major, xlo xhi ylo yhi zlo zhi, then x y z
+constexpr int kOutBodyForce = 0;  // 3
+constexpr int kOutBodyTorque = 3; // 3
+constexpr int kOutWallForce = 6;  // 18: face-major, xlo xhi ylo yhi zlo zhi, then x y z
 constexpr int kOutMass = 24;
 constexpr int kOutInterface = 25;
 constexpr int kOutMaxSpeed = 26;
 constexpr int kOutBodySpeed = 27;
 constexpr int kOutOutside = 28;
 
-}    // namespace
+} // namespace
 
 /* ---------------------------------------------------------------------- */
 
@@ -69,8 +69,8 @@ struct FixLBFSFreeSurface::Impl {
   lbfs::FluidParams params;
   std::unique_ptr<lbfs::Fluid> fluid;
   std::unique_ptr<lbfs::FreeSurfaceStepper> stepper;
-  std::unique_ptr<lbfs::MovingSpheres> impactor;       // bounceback_group
-  std::unique_ptr<lbfs::DirectForcing> suspension;     // coupled_group
+  std::unique_ptr<lbfs::MovingSpheres> impactor;   // bounceback_group
+  std::unique_ptr<lbfs::DirectForcing> suspension; // coupled_group
   // Bounce-back bodies: all of them on every rank, sorted by tag (index = identity).
   std::vector<tagint> bb_tags;
   std::vector<lbfs::SphereState> bb_states;
@@ -81,8 +81,8 @@ struct FixLBFSFreeSurface::Impl {
 
 /* ---------------------------------------------------------------------- */
 
-FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), impl_(new Impl)
+FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), impl_(new Impl)
 {
   if (domain->dimension != 3) error->all(FLERR, "Fix lb/freesurface requires a 3d simulation");
   if (domain->triclinic)
@@ -99,14 +99,13 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
   // Numbers are checked here so that the message names the keyword.
   auto number = [&](const char *kw, const char *s) {
     if (!utils::is_double(s))
-      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects a number, got '{}'", kw,
-                 s);
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects a number, got '{}'", kw, s);
     return utils::numeric(FLERR, s, false, lmp);
   };
   auto integer = [&](const char *kw, const char *s) {
     if (!utils::is_integer(s))
-      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects an integer, got '{}'",
-                 kw, s);
+      error->all(FLERR, "Illegal fix lb/freesurface command: {} expects an integer, got '{}'", kw,
+                 s);
     return utils::inumeric(FLERR, s, false, lmp);
   };
   auto positive = [&](const char *kw, const char *s, const char *what) {
@@ -175,8 +174,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       if (gname != "none") {
         const int igroup = group->find(gname);
         if (igroup < 0)
-          error->all(FLERR, "Illegal fix lb/freesurface command: {} {} is not a group", kw,
-                     gname);
+          error->all(FLERR, "Illegal fix lb/freesurface command: {} {} is not a group", kw, gname);
         bit = group->bitmask[igroup];
       }
       if (kw == "coupled_group") {
@@ -217,22 +215,24 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
       need(iarg, 1, "max_speed", "a lattice speed in (0, 0.25]");
       max_speed_ = number("max_speed", arg[iarg + 1]);
       if (!(max_speed_ > 0.0 && max_speed_ <= 0.25))
-        error->all(FLERR, "Illegal fix lb/freesurface command: max_speed must lie in "
-                          "(0, 0.25], got {}", arg[iarg + 1]);
+        error->all(FLERR,
+                   "Illegal fix lb/freesurface command: max_speed must lie in "
+                   "(0, 0.25], got {}",
+                   arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR,
                  "Illegal fix lb/freesurface command: unknown keyword {} (allowed: dx nu tau "
                  "density atmosphere gravity fill_height region walls coupled_group "
-                 "bounceback_group collision vtk substeps max_speed)", kw);
+                 "bounceback_group collision vtk substeps max_speed)",
+                 kw);
     }
   }
 
   if (dx_ <= 0.0) error->all(FLERR, "Illegal fix lb/freesurface command: dx is required");
   if (nu_given_ == tau_given_)
     error->all(FLERR, "Illegal fix lb/freesurface command: give exactly one of nu or tau");
-  if (rho_f_ <= 0.0)
-    error->all(FLERR, "Illegal fix lb/freesurface command: density is required");
+  if (rho_f_ <= 0.0) error->all(FLERR, "Illegal fix lb/freesurface command: density is required");
   if (!coupled_group_.empty() && coupled_group_ == bb_group_)
     error->all(FLERR, "Illegal fix lb/freesurface command: coupled_group and bounceback_group "
                       "must differ");
@@ -242,8 +242,10 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg) :
     for (int side = 0; side < 2; ++side) {
       const int b = domain->boundary[d][side];
       if (b >= 2)
-        error->all(FLERR, "Fix lb/freesurface requires fixed (f) or periodic (p) boundaries, "
-                          "{} is shrink-wrapped", kFaceNames[2 * d + side]);
+        error->all(FLERR,
+                   "Fix lb/freesurface requires fixed (f) or periodic (p) boundaries, "
+                   "{} is shrink-wrapped",
+                   kFaceNames[2 * d + side]);
     }
 
   // Outputs, per-atom array, restart.
@@ -303,23 +305,28 @@ void FixLBFSFreeSurface::parse_walls(int narg, char **arg, int &iarg)
       for (int f = 0; f < 6; ++f)
         if (face == kFaceNames[f]) lo = hi = f;
     }
-    if (lo < 0) break;    // next keyword
+    if (lo < 0) break; // next keyword
     const std::string type = arg[iarg + 1];
     int t = -1;
     for (int k = 0; k < 3; ++k)
       if (type == kFaceTypeNames[k]) t = k;
     if (t < 0)
-      error->all(FLERR, "Illegal fix lb/freesurface command: walls {} {} (allowed types: "
-                        "noslip, freeslip, periodic)", face, type);
+      error->all(FLERR,
+                 "Illegal fix lb/freesurface command: walls {} {} (allowed types: "
+                 "noslip, freeslip, periodic)",
+                 face, type);
     for (int f = lo; f <= hi; ++f) {
       const int d = f / 2;
       if (domain->periodicity[d] && t != kFacePeriodic)
-        error->all(FLERR, "Illegal fix lb/freesurface command: walls {} {}: the LAMMPS box is "
-                          "periodic in {} (use periodic or change the boundary command)",
+        error->all(FLERR,
+                   "Illegal fix lb/freesurface command: walls {} {}: the LAMMPS box is "
+                   "periodic in {} (use periodic or change the boundary command)",
                    face, type, "xyz"[d]);
       if (!domain->periodicity[d] && t == kFacePeriodic)
-        error->all(FLERR, "Illegal fix lb/freesurface command: walls {} periodic: the LAMMPS "
-                          "box is not periodic in {} (allowed: noslip, freeslip)", face, "xyz"[d]);
+        error->all(FLERR,
+                   "Illegal fix lb/freesurface command: walls {} periodic: the LAMMPS "
+                   "box is not periodic in {} (allowed: noslip, freeslip)",
+                   face, "xyz"[d]);
       face_type_[f] = t;
     }
     iarg += 2;
@@ -368,24 +375,31 @@ void FixLBFSFreeSurface::init()
 
   compute_units();
   if (built_ && dt_lb_ != dt_lb_built_)
-    error->all(FLERR, "Fix lb/freesurface: the time step changed after the lattice was built "
-                      "(LB step {} -> {}); the lattice units are fixed once the fluid exists",
+    error->all(FLERR,
+               "Fix lb/freesurface: the time step changed after the lattice was built "
+               "(LB step {} -> {}); the lattice units are fixed once the fluid exists",
                dt_lb_built_, dt_lb_);
   if (!(tau_ > 0.5))
     error->all(FLERR, "Fix lb/freesurface: tau = {} must be > 0.5 (lattice nu = {})", tau_,
                nu_lat_);
   if (tau_ < 0.51)
-    error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} is close to 0.5; BGK/TRT become "
-                          "unstable (tau = 1/2 + 3 nu dt_LB/dx^2: increase nu, decrease dx or "
-                          "substeps)", tau_);
+    error->warning(FLERR,
+                   "Fix lb/freesurface: tau = {:.6g} is close to 0.5; BGK/TRT become "
+                   "unstable (tau = 1/2 + 3 nu dt_LB/dx^2: increase nu, decrease dx or "
+                   "substeps)",
+                   tau_);
   if (tau_ > 2.0)
-    error->warning(FLERR, "Fix lb/freesurface: tau = {:.6g} > 2 loses accuracy at walls "
-                          "(decrease nu, increase dx or substeps)", tau_);
-  const double glat = std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] +
-                                g_lat_[2] * g_lat_[2]);
+    error->warning(FLERR,
+                   "Fix lb/freesurface: tau = {:.6g} > 2 loses accuracy at walls "
+                   "(decrease nu, increase dx or substeps)",
+                   tau_);
+  const double glat =
+      std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] + g_lat_[2] * g_lat_[2]);
   if (glat > 0.01)
-    error->all(FLERR, "Fix lb/freesurface: lattice gravity {} > 0.01 (decrease the time step "
-                      "or increase substeps)", glat);
+    error->all(FLERR,
+               "Fix lb/freesurface: lattice gravity {} > 0.01 (decrease the time step "
+               "or increase substeps)",
+               glat);
 
   if (fill_mode_ == 2 && domain->find_region(region_id_) < 0)
     error->all(FLERR, "Fix lb/freesurface: region {} does not exist any more", region_id_);
@@ -417,8 +431,9 @@ void FixLBFSFreeSurface::init()
     // Direct forcing sums each rank's nodes onto local and ghost atoms, then reverse-
     // communicates: every particle reaching into a sub-domain must be a ghost there.
     if (coupled_bit_ && comm->nprocs > 1 && comm->get_comm_cutoff() < rall + dx_)
-      error->all(FLERR, "Fix lb/freesurface: the ghost cutoff {} is shorter than the largest "
-                        "coupled_group radius + dx = {}; use comm_modify cutoff", 
+      error->all(FLERR,
+                 "Fix lb/freesurface: the ghost cutoff {} is shorter than the largest "
+                 "coupled_group radius + dx = {}; use comm_modify cutoff",
                  comm->get_comm_cutoff(), rall + dx_);
   }
 }
@@ -434,8 +449,10 @@ void FixLBFSFreeSurface::map_lattice(int offset[3], int extent[3])
     const double n = domain->prd[d] / dx_;
     nglobal_[d] = static_cast<int>(std::lround(n));
     if (nglobal_[d] < 1 || std::fabs(n - nglobal_[d]) > tol * std::max(1.0, n))
-      error->all(FLERR, "Fix lb/freesurface: the box length in {} ({}) is not a multiple of "
-                        "dx ({}): {} cells", "xyz"[d], domain->prd[d], dx_, n);
+      error->all(FLERR,
+                 "Fix lb/freesurface: the box length in {} ({}) is not a multiple of "
+                 "dx ({}): {} cells",
+                 "xyz"[d], domain -> prd[d], dx_, n);
   }
   int bad = 0;
   for (int d = 0; d < 3; ++d) {
@@ -451,10 +468,11 @@ void FixLBFSFreeSurface::map_lattice(int offset[3], int extent[3])
   int any = 0;
   MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, world);
   if (any)
-    error->all(FLERR, "Fix lb/freesurface: the LAMMPS sub-domains do not lie on lattice planes "
-                      "({} x {} x {} cells on a {} x {} x {} processor grid); choose the box, "
-                      "dx and the processors command so that every sub-domain holds a whole "
-                      "number of cells (and do not use balance)",
+    error->all(FLERR,
+               "Fix lb/freesurface: the LAMMPS sub-domains do not lie on lattice planes "
+               "({} x {} x {} cells on a {} x {} x {} processor grid); choose the box, "
+               "dx and the processors command so that every sub-domain holds a whole "
+               "number of cells (and do not use balance)",
                nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
                comm->procgrid[2]);
 }
@@ -473,9 +491,10 @@ void FixLBFSFreeSurface::build_lattice()
   Impl &m = *impl_;
   m.domain.size = {nglobal_[0], nglobal_[1], nglobal_[2]};
   for (int f = 0; f < 6; ++f)
-    m.domain.faces[f] = face_type_[f] == kFacePeriodic
-        ? lbfs::FaceType::kPeriodic
-        : (face_type_[f] == kFaceNoSlip ? lbfs::FaceType::kNoSlip : lbfs::FaceType::kFreeSlip);
+    m.domain.faces[f] =
+        face_type_[f] == kFacePeriodic
+            ? lbfs::FaceType::kPeriodic
+            : (face_type_[f] == kFaceNoSlip ? lbfs::FaceType::kNoSlip : lbfs::FaceType::kFreeSlip);
   dt_lb_built_ = dt_lb_;
   m.params.tau = tau_;
   m.params.collision = collision_ == 0 ? lbfs::Collision::kBgk : lbfs::Collision::kTrt;
@@ -564,15 +583,15 @@ void FixLBFSFreeSurface::build_lattice()
           for (std::size_t c = 0; c < b.ncells(); ++c)
             if (lbfs::is_moving_solid(b.type(c))) b.set_type(c, lbfs::kGas);
       m.impactor->set_spheres(m.bb_states);
-      m.impactor->place(*m.fluid);    // initial voxelisation, before the stepper measures mass
+      m.impactor->place(*m.fluid); // initial voxelisation, before the stepper measures mass
     }
     Impl *pm = &m;
     hooks.before_stream = [pm](lbfs::Fluid &f) {
-      if (pm->impactor) pm->impactor->before_stream(f);    // first: it changes cell types
+      if (pm->impactor) pm->impactor->before_stream(f); // first: it changes cell types
       if (pm->suspension) pm->suspension->before_stream(f);
     };
-    m.stepper = std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{},
-                                                           hooks);
+    m.stepper =
+        std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{}, hooks);
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
@@ -589,26 +608,26 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     int offset[3], extent[3];
     map_lattice(offset, extent);
     int changed = 0, any = 0;
-    for (int d = 0; d < 3; ++d)
-      changed |= offset[d] != my_offset_[d] || extent[d] != my_extent_[d];
+    for (int d = 0; d < 3; ++d) changed |= offset[d] != my_offset_[d] || extent[d] != my_extent_[d];
     MPI_Allreduce(&changed, &any, 1, MPI_INT, MPI_MAX, world);
     if (any)
       error->all(FLERR, "Fix lb/freesurface: the LAMMPS sub-domains changed since the lattice "
                         "was built (balance or processors?); the lattice cannot follow");
   }
 
-  const double body = max_body_speed() / u_scale_;    // collective: all ranks
+  const double body = max_body_speed() / u_scale_; // collective: all ranks
   if (!units_printed_ && comm->me == 0) {
-    utils::logmesg(lmp,
-                   "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
-                   "  dx = {:.6g}, dt_LB = {:.6g} ({} substep(s) per MD step), density = {:.6g}\n"
-                   "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
-                   "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
-                   "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n",
-                   id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0],
-                   comm->procgrid[1], comm->procgrid[2], dx_, dt_lb_, substeps_, rho_f_,
-                   nu_lat_, tau_, collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1],
-                   g_lat_[2], mu_, rho_gas_, body, body * std::sqrt(3.0));
+    utils::logmesg(
+        lmp,
+        "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
+        "  dx = {:.6g}, dt_LB = {:.6g} ({} substep(s) per MD step), density = {:.6g}\n"
+        "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
+        "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
+        "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n",
+        id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
+        comm->procgrid[2], dx_, dt_lb_, substeps_, rho_f_, nu_lat_, tau_,
+        collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1], g_lat_[2], mu_, rho_gas_, body,
+        body * std::sqrt(3.0));
   }
   units_printed_ = true;
   check_body_speed(body, true);
@@ -633,9 +652,11 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
   if (coupled_bit_ && lb_steps_ == 0) {
     const int n = count_outside_liquid();
     if (n > 0)
-      error->all(FLERR, "Fix lb/freesurface: {} coupled_group particle(s) start outside the "
-                        "liquid (centre cell not liquid); place suspended particles inside the "
-                        "initial liquid", n);
+      error->all(FLERR,
+                 "Fix lb/freesurface: {} coupled_group particle(s) start outside the "
+                 "liquid (centre cell not liquid); place suspended particles inside the "
+                 "initial liquid",
+                 n);
   }
 
   // Hydrodynamic forces of the last step act again in the first half-kick of this run, as
@@ -689,8 +710,10 @@ void FixLBFSFreeSurface::advance_fluid()
       if (m.suspension) m.suspension->set_particles(at_substep(m.df_states));
       m.stepper->step();
     } catch (lbfs::UnstableError &e) {
-      error->one(FLERR, "Fix lb/freesurface: the fluid became unstable at LB step {} "
-                        "(MD step {}): {}", lb_steps_ + 1, update->ntimestep, e.what());
+      error->one(FLERR,
+                 "Fix lb/freesurface: the fluid became unstable at LB step {} "
+                 "(MD step {}): {}",
+                 lb_steps_ + 1, update->ntimestep, e.what());
     } catch (lbfs::Error &e) {
       error->one(FLERR, "Fix lb/freesurface: {}", e.what());
     }
@@ -773,14 +796,16 @@ void FixLBFSFreeSurface::advance_fluid()
       total += counts[p];
     }
     std::vector<double> all(total);
-    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                   MPI_DOUBLE, world);
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                   world);
     std::sort(all.begin(), all.end());
     out_all = std::unique(all.begin(), all.end()) - all.begin();
     if (out_all > 0 && !outside_warned_ && comm->me == 0)
-      error->warning(FLERR, "Fix lb/freesurface: {} coupled_group particle(s) reach out of the "
-                            "liquid at step {} (interface nodes weighted by fill, gas nodes "
-                            "skipped); see output f_{}[29]", out_all, update->ntimestep, id);
+      error->warning(FLERR,
+                     "Fix lb/freesurface: {} coupled_group particle(s) reach out of the "
+                     "liquid at step {} (interface nodes weighted by fill, gas nodes "
+                     "skipped); see output f_{}[29]",
+                     out_all, update->ntimestep, id);
     if (out_all > 0) outside_warned_ = true;
   }
   outputs_[kOutOutside] = static_cast<double>(out_all);
@@ -827,7 +852,7 @@ void FixLBFSFreeSurface::gather_bodies()
   };
 
   if (bb_bit_) {
-    constexpr int kRec = 11;    // tag, x3, v3, omega3, radius
+    constexpr int kRec = 11; // tag, x3, v3, omega3, radius
     std::vector<double> mine;
     for (int i = 0; i < atom->nlocal; ++i)
       if (mask[i] & bb_bit_) {
@@ -847,8 +872,8 @@ void FixLBFSFreeSurface::gather_bodies()
       total += counts[p];
     }
     std::vector<double> all(total);
-    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                   MPI_DOUBLE, world);
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                   world);
     std::map<tagint, lbfs::SphereState> bytag;
     for (int r = 0; r < total / kRec; ++r) {
       const double *q = &all[static_cast<std::size_t>(r) * kRec];
@@ -868,9 +893,10 @@ void FixLBFSFreeSurface::gather_bodies()
       states.push_back(kv.second);
     }
     if (m.impactor && !m.bb_tags.empty() && tags != m.bb_tags)
-      error->all(FLERR, "Fix lb/freesurface: the atoms of bounceback_group {} changed ({} -> {} "
-                        "bodies); the bounce-back bodies must stay the same", bb_group_,
-                 m.bb_tags.size(), tags.size());
+      error->all(FLERR,
+                 "Fix lb/freesurface: the atoms of bounceback_group {} changed ({} -> {} "
+                 "bodies); the bounce-back bodies must stay the same",
+                 bb_group_, m.bb_tags.size(), tags.size());
     if (tags.empty())
       error->all(FLERR, "Fix lb/freesurface: bounceback_group {} holds no atoms", bb_group_);
     m.bb_tags = tags;
@@ -934,13 +960,15 @@ double FixLBFSFreeSurface::max_body_speed()
 void FixLBFSFreeSurface::check_body_speed(double u, bool at_setup)
 {
   if (u > 0.25)
-    error->all(FLERR, "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} (Mach "
-                      "{:.3g}) > 0.25 at step {}; reduce the time step or increase dx/substeps",
+    error->all(FLERR,
+               "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} (Mach "
+               "{:.3g}) > 0.25 at step {}; reduce the time step or increase dx/substeps",
                u, u * std::sqrt(3.0), update->ntimestep);
   if (u > max_speed_ && (!speed_warned_ || at_setup)) {
     if (comm->me == 0)
-      error->warning(FLERR, "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} "
-                            "(Mach {:.3g}) > {} at step {}: compressibility errors grow",
+      error->warning(FLERR,
+                     "Fix lb/freesurface: a coupled body moves at lattice speed {:.4g} "
+                     "(Mach {:.3g}) > {} at step {}: compressibility errors grow",
                      u, u * std::sqrt(3.0), max_speed_, update->ntimestep);
     speed_warned_ = true;
   }
@@ -995,7 +1023,7 @@ void *FixLBFSFreeSurface::extract(const char *name, int &dim)
 
 void FixLBFSFreeSurface::write_restart(FILE *fp)
 {
-  if (!built_) {    // no fluid yet: write a header-only record
+  if (!built_) { // no fluid yet: write a header-only record
     if (comm->me == 0) {
       double hdr[kHeader] = {kRestartMagic, kRestartVersion, 0, 0, 0, 0, 0, 0, 0, kHeader};
       int size = kHeader * sizeof(double);
@@ -1027,8 +1055,10 @@ void FixLBFSFreeSurface::write_restart(FILE *fp)
   const long long ntotal = static_cast<long long>(nglobal_[0]) * nglobal_[1] * nglobal_[2];
   const long long ndoubles = kHeader + ntotal * kCellRecord;
   if (ndoubles * 8 > 2000000000LL)
-    error->all(FLERR, "Fix lb/freesurface: the fluid state ({} cells) is too large for a LAMMPS "
-                      "restart record (2 GB)", ntotal);
+    error->all(FLERR,
+               "Fix lb/freesurface: the fluid state ({} cells) is too large for a LAMMPS "
+               "restart record (2 GB)",
+               ntotal);
 
   const int nprocs = comm->nprocs;
   std::vector<int> counts(nprocs), displs(nprocs);
@@ -1076,14 +1106,16 @@ void FixLBFSFreeSurface::restart(char *buf)
 {
   const double *d = reinterpret_cast<const double *>(buf);
   if (d[0] != kRestartMagic || d[1] != kRestartVersion)
-    error->all(FLERR, "Fix lb/freesurface: the restart record is not an lb/freesurface state "
-                      "of version {}", kRestartVersion);
-  const long long n = static_cast<long long>(d[2]) * static_cast<long long>(d[3]) *
-                      static_cast<long long>(d[4]);
-  if (n == 0) return;    // written before the first run: nothing to restore
+    error->all(FLERR,
+               "Fix lb/freesurface: the restart record is not an lb/freesurface state "
+               "of version {}",
+               kRestartVersion);
+  const long long n =
+      static_cast<long long>(d[2]) * static_cast<long long>(d[3]) * static_cast<long long>(d[4]);
+  if (n == 0) return; // written before the first run: nothing to restore
   if (static_cast<int>(d[9]) != kHeader)
-    error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}",
-               d[9], kHeader);
+    error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}", d[9],
+               kHeader);
   if (static_cast<int>(d[5]) != kCellRecord)
     error->all(FLERR, "Fix lb/freesurface: restart record has {} values per cell, expected {}",
                d[5], kCellRecord);
@@ -1095,9 +1127,10 @@ void FixLBFSFreeSurface::restore_state()
   const double *d = restart_state_.data();
   for (int a = 0; a < 3; ++a)
     if (static_cast<int>(d[2 + a]) != nglobal_[a])
-      error->all(FLERR, "Fix lb/freesurface: the restart file holds a {} x {} x {} lattice, "
-                        "this box and dx give {} x {} x {}", d[2], d[3], d[4], nglobal_[0],
-                 nglobal_[1], nglobal_[2]);
+      error->all(FLERR,
+                 "Fix lb/freesurface: the restart file holds a {} x {} x {} lattice, "
+                 "this box and dx give {} x {} x {}",
+                 d[2], d[3], d[4], nglobal_[0], nglobal_[1], nglobal_[2]);
   if (std::fabs(d[8] - tau_) > 1e-12 * tau_ && comm->me == 0)
     error->warning(FLERR, "Fix lb/freesurface: tau changed from {} (restart file) to {}", d[8],
                    tau_);
@@ -1163,7 +1196,7 @@ int FixLBFSFreeSurface::unpack_exchange(int nlocal, double *buf)
 
 int FixLBFSFreeSurface::pack_restart(int i, double *buf)
 {
-  buf[0] = 7;    // LAMMPS convention: first value = count including itself
+  buf[0] = 7; // LAMMPS convention: first value = count including itself
   for (int k = 0; k < 6; ++k) buf[1 + k] = hforce_[i][k];
   return 7;
 }

@@ -51,48 +51,48 @@ class FixLBFSFreeSurface : public Fix {
   static constexpr int kNumOutputs = 29;
 
  private:
-  struct Impl;    // lbm_core objects (no lbm_core types in this header)
+  struct Impl; // lbm_core objects (no lbm_core types in this header)
   std::unique_ptr<Impl> impl_;
 
   // ---- parameters as given (LAMMPS units unless noted) ----
   double dx_ = 0.0;
-  double nu_ = 0.0;           // kinematic viscosity, if given
-  double tau_in_ = 0.0;       // relaxation time, if given
+  double nu_ = 0.0;     // kinematic viscosity, if given
+  double tau_in_ = 0.0; // relaxation time, if given
   bool nu_given_ = false, tau_given_ = false;
-  double rho_f_ = 0.0;        // fluid density (mass / length^3)
-  double rho_gas_ = 1.0;      // atmosphere density, lattice units
+  double rho_f_ = 0.0;   // fluid density (mass / length^3)
+  double rho_gas_ = 1.0; // atmosphere density, lattice units
   double gravity_[3] = {0.0, 0.0, 0.0};
-  int fill_mode_ = 0;         // 0: whole box liquid, 1: fill_height, 2: region
+  int fill_mode_ = 0; // 0: whole box liquid, 1: fill_height, 2: region
   double fill_height_ = 0.0;
   std::string region_id_;
-  int face_type_[6];          // 0 periodic, 1 noslip, 2 freeslip (order xlo xhi ylo yhi zlo zhi)
+  int face_type_[6]; // 0 periodic, 1 noslip, 2 freeslip (order xlo xhi ylo yhi zlo zhi)
   std::string coupled_group_, bb_group_;
   int coupled_bit_ = 0, bb_bit_ = 0;
-  int collision_ = 1;         // 0 bgk, 1 trt
+  int collision_ = 1; // 0 bgk, 1 trt
   int vtk_every_ = 0;
   std::string vtk_prefix_;
   int substeps_ = 1;
-  double max_speed_ = 0.1;    // lattice speed above which a body triggers a warning
+  double max_speed_ = 0.1; // lattice speed above which a body triggers a warning
 
   // ---- derived units (set by compute_units()) ----
   double dt_lb_ = 0.0, nu_lat_ = 0.0, tau_ = 0.0, g_lat_[3] = {0, 0, 0};
-  double u_scale_ = 1.0;      // LAMMPS velocity of lattice velocity 1 (dx/dt_lb)
-  double f_scale_ = 1.0;      // LAMMPS force of lattice force 1 (rho_f dx^4 / dt_lb^2)
-  double m_scale_ = 1.0;      // LAMMPS mass of lattice mass 1 (rho_f dx^3)
-  double mu_ = 0.0;           // dynamic viscosity rho_f nu, exposed through extract()
+  double u_scale_ = 1.0; // LAMMPS velocity of lattice velocity 1 (dx/dt_lb)
+  double f_scale_ = 1.0; // LAMMPS force of lattice force 1 (rho_f dx^4 / dt_lb^2)
+  double m_scale_ = 1.0; // LAMMPS mass of lattice mass 1 (rho_f dx^3)
+  double mu_ = 0.0;      // dynamic viscosity rho_f nu, exposed through extract()
   void compute_units();
 
   // ---- state ----
   int nglobal_[3] = {0, 0, 0};
   int my_offset_[3] = {0, 0, 0}, my_extent_[3] = {0, 0, 0};
   bool built_ = false;
-  double dt_lb_built_ = 0.0;    // LB step the lattice was built with
+  double dt_lb_built_ = 0.0; // LB step the lattice was built with
   bool units_printed_ = false;
   bool speed_warned_ = false;
   bool outside_warned_ = false;
   long long lb_steps_ = 0;
   double outputs_[kNumOutputs];
-  double **hforce_ = nullptr;    // per-atom hydrodynamic force (3) and torque (3)
+  double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)
   int nmax_ = 0;
   std::vector<double> restart_state_;
 
@@ -109,7 +109,7 @@ class FixLBFSFreeSurface : public Fix {
   void zero_outputs();
 };
 
-}    // namespace LAMMPS_NS
+} // namespace LAMMPS_NS
 
 #endif
 #endif

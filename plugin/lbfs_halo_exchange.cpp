@@ -6,17 +6,16 @@
 
 namespace lbfs {
 
-LammpsGridHaloExchange::LammpsGridHaloExchange(const DomainSpec &domain, Int3 offset,
-                                               Int3 extent, MPI_Comm world,
-                                               const int neighbours[3][2],
+LammpsGridHaloExchange::LammpsGridHaloExchange(const DomainSpec &domain, Int3 offset, Int3 extent,
+                                               MPI_Comm world, const int neighbours[3][2],
                                                const bool at_edge[3][2])
     : world_(world)
 {
   MPI_Comm_rank(world_, &me_);
   for (int d = 0; d < 3; ++d)
     for (int side = 0; side < 2; ++side)
-      nb_[d][side] = (at_edge[d][side] && !domain.periodic(d)) ? MPI_PROC_NULL
-                                                                : neighbours[d][side];
+      nb_[d][side] =
+          (at_edge[d][side] && !domain.periodic(d)) ? MPI_PROC_NULL : neighbours[d][side];
   blocks_.emplace_back(domain, offset, extent);
 
   // Neighbours must share their faces cell for cell: the neighbour across face (d, side) has
@@ -36,9 +35,9 @@ LammpsGridHaloExchange::LammpsGridHaloExchange(const DomainSpec &domain, Int3 of
         if (theirs[a] != mine[a] || theirs[3 + a] != mine[3 + a]) bad = 1;
       }
       const int n = domain.size[d];
-      if (side == 0) {    // from my +d neighbour: it starts where I end
+      if (side == 0) { // from my +d neighbour: it starts where I end
         if ((offset[d] + extent[d]) % n != theirs[d]) bad = 1;
-      } else {            // from my -d neighbour: it ends where I start
+      } else { // from my -d neighbour: it ends where I start
         if ((theirs[d] + theirs[3 + d]) % n != offset[d]) bad = 1;
       }
     }
@@ -63,8 +62,8 @@ void LammpsGridHaloExchange::exchange(Field f)
       const Block::FieldView v = b.view(f);
       recv_[0].resize(from != MPI_PROC_NULL ? g.count() * v.ncomp * v.elem_size : 0);
       MPI_Sendrecv(send_[0].data(), static_cast<int>(send_[0].size()), MPI_BYTE, to, 2 * d + side,
-                   recv_[0].data(), static_cast<int>(recv_[0].size()), MPI_BYTE, from,
-                   2 * d + side, world_, MPI_STATUS_IGNORE);
+                   recv_[0].data(), static_cast<int>(recv_[0].size()), MPI_BYTE, from, 2 * d + side,
+                   world_, MPI_STATUS_IGNORE);
       if (from != MPI_PROC_NULL) unpack(b, f, g, recv_[0], false);
     }
 }
@@ -132,4 +131,4 @@ std::vector<std::array<Int3, 2>> LammpsGridHaloExchange::all_boxes()
   return out;
 }
 
-}    // namespace lbfs
+} // namespace lbfs

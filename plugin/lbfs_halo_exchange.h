@@ -36,11 +36,11 @@ class LammpsGridHaloExchange : public HaloExchange {
   MPI_Comm comm() const { return world_; }
 
  private:
-  int partner(int d, int side) const { return nb_[d][side]; }    // MPI_PROC_NULL: none
+  int partner(int d, int side) const { return nb_[d][side]; } // MPI_PROC_NULL: none
   MPI_Comm world_;
   int me_ = 0;
   int nb_[3][2];
   std::vector<unsigned char> send_[2], recv_[2];
 };
 
-}    // namespace lbfs
+} // namespace lbfs

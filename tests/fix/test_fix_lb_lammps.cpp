@@ -79,7 +79,7 @@ const std::vector<std::string> tank = {
 const char *fluid_fix =
     "fix lb all lb/freesurface dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5";
 
-}    // namespace
+} // namespace
 
 TEST(FixLBFreeSurface, HydrostaticBottomWallForceAndMass)
 {
@@ -99,10 +99,10 @@ TEST(FixLBFreeSurface, HydrostaticBottomWallForceAndMass)
   EXPECT_NEAR(fz / expected, 1.0, 2e-3);
   EXPECT_NEAR(lmp.fixv("av", 2), 0.0, 1e-9);
   const double m1 = lmp.fixv("lb", 25);
-  std::printf("[ hydrostatic ] mass %.15g -> %.15g (rel %.2e), max lattice speed %.3e\n", m0,
-              m1, std::fabs(m1 - m0) / m0, lmp.fixv("lb", 27));
+  std::printf("[ hydrostatic ] mass %.15g -> %.15g (rel %.2e), max lattice speed %.3e\n", m0, m1,
+              std::fabs(m1 - m0) / m0, lmp.fixv("lb", 27));
   EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
-  EXPECT_EQ(lmp.fixv("lb", 26), 400.0);    // one interface layer of 20 x 20 cells
+  EXPECT_EQ(lmp.fixv("lb", 26), 400.0); // one interface layer of 20 x 20 cells
   for (const char *name : {"hydro_0_b0.vti", "hydro_300_b0.vti", "hydro_600_b0.vti"}) {
     std::ifstream vti(name);
     std::string head;
@@ -145,8 +145,8 @@ TEST(FixLBFreeSurface, ArchimedesOnFixedImpactorPiercingSurface)
   const double expected = 1.0 * 20.0 * M_PI * h * h * (3 * R - h) / 3.0;
   const double fz = lmp.fixv("av", 1);
   const double m1 = lmp.fixv("lb", 25);
-  std::printf("[ Archimedes ] Fz %.6f expected %.6f (%.2f %%), mass rel drift %.2e\n", fz,
-              expected, 100.0 * (fz / expected - 1.0), std::fabs(m1 - m0) / m0);
+  std::printf("[ Archimedes ] Fz %.6f expected %.6f (%.2f %%), mass rel drift %.2e\n", fz, expected,
+              100.0 * (fz / expected - 1.0), std::fabs(m1 - m0) / m0);
   EXPECT_NEAR(fz / expected, 1.0, 0.03);
   EXPECT_LT(std::fabs(m1 - m0) / m0, 1e-12);
   // The per-atom array holds the same force as the global output.
@@ -184,20 +184,20 @@ TEST(FixLBFreeSurface, AddedMassStartOfDenseSphere)
   }
   const double alpha = (b1 * a22 - b2 * a12) / (a11 * a22 - a12 * a12);
   const double expected = -20.0 * (4.0 - 1.0) / (4.0 + 0.5);
-  std::printf("[ added mass ] alpha %.4f expected %.4f (%.2f %%), v(end) %.4f\n", alpha,
-              expected, 100.0 * (alpha / expected - 1.0), v.back());
+  std::printf("[ added mass ] alpha %.4f expected %.4f (%.2f %%), v(end) %.4f\n", alpha, expected,
+              100.0 * (alpha / expected - 1.0), v.back());
   EXPECT_NEAR(alpha / expected, 1.0, 0.08);
 }
 
 TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
 {
   const std::vector<std::string> setup = {
-      "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0",
-      "group imp id 1", "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
+      "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0", "group imp id 1",
+      "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
   const std::string fix = std::string(fluid_fix) + " gravity 3 0 -20 bounceback_group imp";
   std::vector<double> out_a, out_b, out_half;
   {
-    Instance a;    // uninterrupted: run 200
+    Instance a; // uninterrupted: run 200
     a.cmds(tank);
     a.cmds(setup);
     a.cmd(fix);
@@ -206,7 +206,7 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
     for (int i = 1; i <= 29; ++i) out_a.push_back(a.fixv("lb", i));
   }
   {
-    Instance b;    // run 60 + run 40, write_restart, then a fresh instance runs the last 100
+    Instance b; // run 60 + run 40, write_restart, then a fresh instance runs the last 100
     b.cmds(tank);
     b.cmds(setup);
     b.cmd(fix);
@@ -235,7 +235,8 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
   double omax = 0.0;
   for (int i = 0; i < 29; ++i) omax = std::max(omax, std::fabs(out_a[i] - out_b[i]));
   std::printf("[ restart ] fluid record %zu values, max |diff| %.3e; outputs max |diff| %.3e; "
-              "impactor Fz %.6f\n", ra.size(), dmax, omax, out_a[2]);
+              "impactor Fz %.6f\n",
+              ra.size(), dmax, omax, out_a[2]);
   EXPECT_EQ(dmax, 0.0);
   EXPECT_EQ(omax, 0.0);
   EXPECT_NE(out_a[2], 0.0);
@@ -252,7 +253,7 @@ TEST(FixLBFreeSurface, ExtractViscosityAndDensity)
   auto *mu = static_cast<double *>(f->extract("viscosity", dim));
   ASSERT_NE(mu, nullptr);
   EXPECT_EQ(dim, 0);
-  EXPECT_DOUBLE_EQ(*mu, 2.5);    // dynamic viscosity rho_f nu
+  EXPECT_DOUBLE_EQ(*mu, 2.5); // dynamic viscosity rho_f nu
   auto *rho = static_cast<double *>(f->extract("density", dim));
   ASSERT_NE(rho, nullptr);
   EXPECT_DOUBLE_EQ(*rho, 2.5);
@@ -281,14 +282,15 @@ TEST(FixLBFreeSurface, ImpactorCrossingSurfaceConservesMassAndFillsPerAtomArray)
   auto **x = static_cast<double **>(lammps_extract_atom(lmp.handle, "x"));
   const double zb = x[0][2] - 0.8;
   std::printf("[ impactor through surface ] bottom of sphere at %.3f (surface 2.5), mass max rel "
-              "drift %.2e, Fz global %.6f per-atom %.6f\n", zb, worst, lmp.fixv("lb", 3), pa[0][2]);
-  EXPECT_LT(zb, 2.0);    // it went through the surface
+              "drift %.2e, Fz global %.6f per-atom %.6f\n",
+              zb, worst, lmp.fixv("lb", 3), pa[0][2]);
+  EXPECT_LT(zb, 2.0); // it went through the surface
   EXPECT_LT(worst, 1e-12);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(pa[0][k], lmp.fixv("lb", 1 + k));
     EXPECT_EQ(pa[0][3 + k], lmp.fixv("lb", 4 + k));
   }
-  EXPECT_GT(lmp.fixv("lb", 3), 0.0);    // buoyancy and drag push up
+  EXPECT_GT(lmp.fixv("lb", 3), 0.0); // buoyancy and drag push up
 }
 
 TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
@@ -317,8 +319,9 @@ TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
   double dmax = 0.0;
   for (std::size_t k = static_cast<std::size_t>(ra[9]); k < ra.size(); ++k)
     dmax = std::max(dmax, std::fabs(ra[k] - rb[k]));
-  std::printf("[ substeps ] 200 x dt vs 100 x (2 dt, 2 substeps): max |diff| %.3e, LB steps %g %g\n",
-              dmax, ra[7], rb[7]);
+  std::printf(
+      "[ substeps ] 200 x dt vs 100 x (2 dt, 2 substeps): max |diff| %.3e, LB steps %g %g\n", dmax,
+      ra[7], rb[7]);
   EXPECT_EQ(dmax, 0.0);
   EXPECT_EQ(ra[7], rb[7]);
 }
@@ -358,7 +361,8 @@ static double dam_break(const std::string &walls, double *n0, double *n1, double
   lmp.cmds({"units lj", "atom_style sphere", "boundary f p f", "region box block 0 4 0 0.8 0 3",
             "create_box 1 box", "timestep 1e-3", "region column block 0 1 INF INF 0 2"});
   lmp.cmd("fix lb all lb/freesurface dx 0.2 nu 2.0 density 1.0 gravity 0 0 -20 region column "
-          "collision bgk " + walls);
+          "collision bgk " +
+          walls);
   lmp.cmd("run 0");
   *m0 = lmp.fixv("lb", 25);
   *n0 = lmp.fixv("lb", 26);
@@ -367,8 +371,8 @@ static double dam_break(const std::string &walls, double *n0, double *n1, double
   *umax = lmp.fixv("lb", 27);
   const double m1 = lmp.fixv("lb", 25);
   std::printf("[ dam break %s ] mass %.12g -> %.12g (rel %.2e), interface cells %g -> %g, "
-              "max speed %.4f\n", walls.c_str(), *m0, m1, std::fabs(m1 - *m0) / *m0, *n0, *n1,
-              *umax);
+              "max speed %.4f\n",
+              walls.c_str(), *m0, m1, std::fabs(m1 - *m0) / *m0, *n0, *n1, *umax);
   return std::fabs(m1 - *m0) / *m0;
 }
 
@@ -379,7 +383,7 @@ TEST(FixLBFreeSurface, RegionColumnCollapsesConservingMass)
   // The column (5 x 4 x 10 cells) starts at the atmosphere density 1: mass 200 dx^3.
   EXPECT_NEAR(m0, 200 * 0.008, 1e-12);
   EXPECT_LT(drift, 1e-12);
-  EXPECT_GT(umax, 1e-3);    // it moves
+  EXPECT_GT(umax, 1e-3); // it moves
 }
 
 // Known lbm_core issue (reported to its owner): free-slip walls touching a free surface do not

@@ -15,7 +15,7 @@ lbfs::DomainSpec make_domain()
   lbfs::DomainSpec d;
   d.size = {6, 5, 7};
   d.faces = {lbfs::FaceType::kPeriodic, lbfs::FaceType::kPeriodic, lbfs::FaceType::kPeriodic,
-             lbfs::FaceType::kPeriodic, lbfs::FaceType::kNoSlip, lbfs::FaceType::kNoSlip};
+             lbfs::FaceType::kPeriodic, lbfs::FaceType::kNoSlip,   lbfs::FaceType::kNoSlip};
   return d;
 }
 
@@ -25,12 +25,13 @@ void fill_random(lbfs::Block &b, unsigned seed)
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double *f = b.pdf();
   for (std::size_t k = 0; k < 19 * b.ncells(); ++k) f[k] = u(rng);
-  for (std::size_t k = 0; k < b.ncells(); ++k) b.flags[k] = static_cast<std::uint16_t>(rng() & 0xFFFF);
+  for (std::size_t k = 0; k < b.ncells(); ++k)
+    b.flags[k] = static_cast<std::uint16_t>(rng() & 0xFFFF);
   b.enable_moving_solids();
   for (double &v : b.solid_force) v = u(rng);
 }
 
-}    // namespace
+} // namespace
 
 TEST(LammpsGridHaloExchange, MatchesLocalHaloExchangeOnOneRank)
 {
