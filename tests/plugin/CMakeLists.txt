@@ -48,36 +48,24 @@ lbfs_script_test(lmp_lbfs_lists_styles ok
                  COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
                          -in ${here}/in.plugin_list
                  LABELS plugin)
-lbfs_script_test(lmp_lbfs_missing_file_is_fatal fail
-                 "ERROR: plugin load: cannot load '/nonexistent/lbfs_missing.so': .*No such file"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin /nonexistent/lbfs_missing.so
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
-lbfs_script_test(lmp_lbfs_broken_file_is_fatal fail
-                 "ERROR: plugin load: cannot load '.*broken_plugin.so': .*undefined symbol: lbfs_test_symbol_that_does_not_exist"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:broken_plugin>
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
-lbfs_script_test(lmp_lbfs_not_a_plugin_is_fatal fail
-                 "ERROR: plugin load: '.*not_a_plugin.so' is not a LAMMPS plugin"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:not_a_plugin>
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
-lbfs_script_test(plugin_refuses_other_version fail
-                 "ERROR: LBFS plugin refused: compiled for LAMMPS version 20000101 but loaded into LAMMPS version 20210929"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:refuse_version_plugin>
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
-lbfs_script_test(plugin_refuses_exceptions_mismatch fail
-                 "ERROR: LBFS plugin refused: compiled with -DLAMMPS_EXCEPTIONS but the host LAMMPS was built without it"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:refuse_exceptions_plugin>
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
-lbfs_script_test(plugin_refuses_integer_size_mismatch fail
-                 "ERROR: LBFS plugin refused: integer sizes differ \\(bigint/tagint/imageint: plugin 8/8/8, host 8/4/4"
-                 COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:refuse_bigbig_plugin>
-                         -in ${here}/in.plugin_load
-                 NOT_REGEX "still running" LABELS plugin)
+# Each file must stop the run (non-zero status, nothing after `plugin load` executed) with its
+# message: name;file;expected message.
+set(fatal_loads
+    "lmp_lbfs_missing_file_is_fatal|/nonexistent/lbfs_missing.so|ERROR: plugin load: cannot load '/nonexistent/lbfs_missing.so': .*No such file"
+    "lmp_lbfs_broken_file_is_fatal|$<TARGET_FILE:broken_plugin>|ERROR: plugin load: cannot load '.*broken_plugin.so': .*undefined symbol: lbfs_test_symbol_that_does_not_exist"
+    "lmp_lbfs_not_a_plugin_is_fatal|$<TARGET_FILE:not_a_plugin>|ERROR: plugin load: '.*not_a_plugin.so' is not a LAMMPS plugin"
+    "plugin_refuses_other_version|$<TARGET_FILE:refuse_version_plugin>|ERROR: LBFS plugin refused: compiled for LAMMPS version 20000101 but loaded into LAMMPS version 20210929"
+    "plugin_refuses_exceptions_mismatch|$<TARGET_FILE:refuse_exceptions_plugin>|ERROR: LBFS plugin refused: compiled with -DLAMMPS_EXCEPTIONS but the host LAMMPS was built without it"
+    "plugin_refuses_integer_size_mismatch|$<TARGET_FILE:refuse_bigbig_plugin>|ERROR: LBFS plugin refused: integer sizes differ \\(bigint/tagint/imageint: plugin 8/8/8, host 8/4/4")
+foreach(entry IN LISTS fatal_loads)
+  string(REPLACE "|" ";" entry "${entry}")
+  list(GET entry 0 name)
+  list(GET entry 1 file)
+  list(GET entry 2 regex)
+  lbfs_script_test(${name} fail "${regex}"
+                   COMMAND ${lmp_lbfs_run} -var lbfs_plugin ${file} -in ${here}/in.plugin_load
+                   NOT_REGEX "still running" LABELS plugin)
+endforeach()
 
 # Debian's own /usr/bin/lmp through the PYTHON package (docs/plugin.md).
 find_program(DEBIAN_LMP lmp PATHS /usr/bin NO_DEFAULT_PATH)
