@@ -230,6 +230,17 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
       const std::uint8_t tm = b.type(sm);
       if (tm == kLiquid || tm == kInterface) {
         f[i] = a[im * n + sm];
+        // Through the mirror this is a fluid link between x and sm: track its mass like one
+        // (sm does the same with the roles swapped, so the pair stays antisymmetric).
+        if (iface) {
+          if (tm == kLiquid)
+            dm += f[i] - out_pop;
+          else {
+            const double alpha = 0.5 * (phi + b.fill[sm]);
+            dm += alpha * (p.thurey_exchange ? exchange_ii(cls, fs_class(b.flags[sm]), f[i], out_pop)
+                                             : f[i] - out_pop);
+          }
+        }
         const double g = f[i] - kW[i] * p.rho_gas;
         const double mom[3] = {g * (kCx[im] - cin[0]), g * (kCy[im] - cin[1]),
                                g * (kCz[im] - cin[2])};

@@ -111,6 +111,39 @@ TEST(Sloshing, MassInvariantToRoundOff)
   }
 }
 
+TEST(Sloshing, FreeSlipWallsConserveMass)
+{
+  // Free-slip faces touching the free surface: the mirrored links are fluid links between the
+  // cell and its tangential neighbour and must carry mass exchange like any other (reported by
+  // the fix tests: +-0.8 % over 400 steps before). Same bound as the no-slip box.
+  FluidParams p;
+  p.tau = 0.53;
+  p.gravity = {0.0, 0.0, -2e-4};
+  for (FaceType side : {FaceType::kFreeSlip, FaceType::kNoSlip}) {
+    DomainSpec d = box(32, 6, 24, FaceType::kFreeSlip, side, FaceType::kFreeSlip);
+    d.faces[kZp] = FaceType::kNoSlip;
+    auto fluid = Fluid::make_local(d, p);
+    fluid->initialize([&](Int3 c) {
+      CellInit ci;
+      ci.type = (c.x < 12 && c.z < 16) ? kLiquid : kGas;
+      return ci;
+    });
+    FreeSurfaceStepper st(*fluid);
+    const double m0 = st.initial_mass();
+    double drift = 0.0;
+    long long conv = 0;
+    for (int s = 0; s < 600; ++s) {
+      st.step();
+      drift = std::max(drift, std::abs(st.stats().mass - m0) / m0);
+      conv += st.stats().conversions;
+    }
+    std::printf("[ measured ] free-slip x/z faces (y %s): %lld conversions, max rel mass drift %.2e\n",
+                side == FaceType::kFreeSlip ? "free-slip" : "no-slip", conv, drift);
+    EXPECT_GT(conv, 100);
+    EXPECT_LT(drift, 1e-13);
+  }
+}
+
 TEST(Sloshing, UnknownExcessModelThrows)
 {
   FluidParams p;
