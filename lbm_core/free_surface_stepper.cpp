@@ -56,6 +56,7 @@ void FreeSurfaceOptions::validate() const
 {
   if (!(conversion_eps >= 0.0 && conversion_eps < 0.5))
     throw Error("lbfs::FreeSurfaceOptions: conversion_eps must lie in [0, 0.5)");
+  if (!(mass_tolerance >= 0.0)) throw Error("lbfs::FreeSurfaceOptions: mass_tolerance must be >= 0");
   if (excess_model != "even" && excess_model != "normal-weighted")
     throw Error("lbfs::FreeSurfaceOptions: unknown excess_model '" + excess_model +
                 "' (known: even, normal-weighted)");
@@ -275,6 +276,11 @@ void FreeSurfaceStepper::step()
   //    flags+ghosts, fill+ghosts; writes the next grid (swapped in), mass, macro of interface
   //    cells. The step's mass invariant and wall forces come from this sweep.
   stats_ = stream_collide_all(fluid_, kp);
+  if (opt_.mass_tolerance > 0.0 && std::abs(stats_.mass - mass0_) > opt_.mass_tolerance * std::abs(mass0_))
+    throw Error("lbfs: mass invariant violated at step " + std::to_string(step_ + 1) + ": M = " +
+                std::to_string(stats_.mass) + ", M0 = " + std::to_string(mass0_) + " (relative " +
+                std::to_string((stats_.mass - mass0_) / mass0_) + ", tolerance " +
+                std::to_string(opt_.mass_tolerance) + ")");
   if (hooks_.after_stream) hooks_.after_stream(fluid_);
 
   // 2. Mark conversions (hysteresis + forced). -> exchange flags, macro.

@@ -16,6 +16,10 @@ struct FreeSurfaceOptions {
   // Excess-mass model, by name: "even" (equal shares to the interface neighbours) or
   // "normal-weighted" (shares ~ n.c towards gas for filled cells, towards liquid for emptied).
   std::string excess_model = "normal-weighted";
+  // > 0: step() throws lbfs::Error when |M - M0| > mass_tolerance * M0 (M0: mass at
+  // construction or at reset_mass_reference()). Off by default because coupling code may
+  // legitimately replace the state (restart) after the stepper is built.
+  double mass_tolerance = 0.0;
   void validate() const;
 };
 
@@ -25,6 +29,8 @@ class FreeSurfaceStepper {
   void step();
   const StepStats &stats() const { return stats_; }
   double initial_mass() const { return mass0_; }
+  // Takes the current total mass as the reference of the invariant (after a restart).
+  void reset_mass_reference() { mass0_ = fluid_.total_mass(); }
 
  private:
   void mark_conversions(Block &b);

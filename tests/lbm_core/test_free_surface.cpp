@@ -144,6 +144,35 @@ TEST(Sloshing, FreeSlipWallsConserveMass)
   }
 }
 
+TEST(Sloshing, MassToleranceStopsALeakingRun)
+{
+  // With mass_tolerance set, mass added behind the stepper's back (here: straight into one
+  // interface cell) must stop the run at the next step; an honest run with the same tolerance
+  // passes (the invariant holds to ~1e-15).
+  FluidParams p;
+  p.gravity = {0.0, 0.0, -1e-4};
+  auto make = [&]() {
+    auto fluid = Fluid::make_local(box(12, 4, 12, FaceType::kNoSlip, FaceType::kNoSlip, FaceType::kNoSlip), p);
+    fluid->initialize([](Int3 c) {
+      CellInit ci;
+      ci.type = c.z < 6 ? kLiquid : kGas;
+      return ci;
+    });
+    return fluid;
+  };
+  FreeSurfaceOptions o;
+  o.mass_tolerance = 1e-10;
+  auto good = make();
+  FreeSurfaceStepper sg(*good, o);
+  for (int s = 0; s < 50; ++s) sg.step();
+  auto bad = make();
+  FreeSurfaceStepper sb(*bad, o);
+  sb.step();
+  Block &b = bad->blocks()[0];
+  b.mass[b.index(3, 2, 6)] += 1e-6;    // an interface cell of the surface layer
+  EXPECT_THROW(sb.step(), Error);
+}
+
 TEST(Sloshing, UnknownExcessModelThrows)
 {
   FluidParams p;
