@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -165,6 +166,25 @@ void FixLBFSWallSuspension::init()
 
 void FixLBFSWallSuspension::setup(int vflag)
 {
+  // explicit-integration stability against the walls, worst case per atom type of the group
+  // (largest radius with the smallest mass; docs/pair_granular_suspension.md, Stability)
+  const int nt = atom->ntypes;
+  std::vector<double> loc(2 * (nt + 1), -1e300), all(2 * (nt + 1));    // radius, -mass
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      const int t = atom->type[i];
+      loc[2 * t] = MAX(loc[2 * t], atom->radius[i]);
+      loc[2 * t + 1] = MAX(loc[2 * t + 1], -atom->rmass[i]);
+    }
+  MPI_Allreduce(loc.data(), all.data(), 2 * (nt + 1), MPI_DOUBLE, MPI_MAX, world);
+  for (int t = 1; t <= nt; t++)
+    if (all[2 * t] > 0.0 && -all[2 * t + 1] > 0.0)
+      PairLBFSGranularSuspension::check_stability(
+          lmp, fmt::format("Fix wall/suspension {}", id),
+          fmt::format("the sphere-wall model for type {} (radius {:.4g}, mass {:.4g})", t,
+                      all[2 * t], -all[2 * t + 1]),
+          consts, sus::wall_geometry(consts.lubrication, all[2 * t]), -all[2 * t + 1],
+          update->dt, update->nsteps > 0);
   post_force(vflag);
 }
 

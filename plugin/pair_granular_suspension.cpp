@@ -31,6 +31,7 @@ static_assert(std::is_trivially_copyable<sus::PairModel>::value,
 namespace {
 
 constexpr int RESTART_VERSION = 1;
+constexpr double BIG_MASS = 1e300;
 
 // allowed names of one slot keyword, from the registration table
 std::string allowed_names(const char *keyword)
@@ -435,6 +436,116 @@ bool PairLBFSGranularSuspension::viscosity_from_fluid_fix(LAMMPS *lmp, double &v
                     lmp->modify->fix[ifix]->id);
   value = *p;
   return true;
+}
+
+/* ----------------------------------------------------------------------
+   explicit-integration stability (suspension_kernels.h, stability_numbers): S < 1 is stable
+   for an isolated pair; many-body contacts need margin, and a lattice fluid coupled by direct
+   forcing already takes most of a density-matched grain's budget (measured limit S ~ 0.2,
+   tests/stability), hence the lower thresholds with a fix lb/freesurface
+------------------------------------------------------------------------- */
+
+namespace {
+constexpr double kStabilityHopeless = 1.0;         // isolated dry pair provably unstable
+constexpr double kStabilityHopelessFluid = 0.5;    // 2.5x the measured limit with direct forcing
+constexpr double kStabilityWarn = 0.5;
+constexpr double kStabilityWarnFluid = 0.1;
+
+// largest x in [0, hi] with f(x) <= target, f increasing (bisection; 0 if f(0) > target)
+template <class F> double largest_below(F f, double hi, double target)
+{
+  if (f(0.0) > target) return 0.0;
+  double lo = 0.0;
+  for (int k = 0; k < 60; k++) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) <= target ? lo : hi) = mid;
+  }
+  return lo;
+}
+}    // namespace
+
+double PairLBFSGranularSuspension::check_stability(LAMMPS *lmp, const std::string &command,
+                                                   const std::string &what,
+                                                   const sus::PairConstants &c,
+                                                   const sus::PairGeometry &geo, double meff,
+                                                   double dt, bool fatal)
+{
+  const sus::StabilityNumbers st = sus::stability_numbers(c, geo, meff, dt);
+  const bool fluid = lmp->modify->find_fix_by_style("^lb/freesurface") >= 0;
+  const double warn = fluid ? kStabilityWarnFluid : kStabilityWarn;
+  const double hopeless = fluid ? kStabilityHopelessFluid : kStabilityHopeless;
+  if (st.s <= warn) return st.s;
+
+  // remedies, each alone, that bring S down to the warning threshold
+  const double dt_ok = largest_below(
+      [&](double x) { return sus::stability_numbers(c, geo, meff, x).s; }, dt, warn);
+  std::string remedy = fmt::format("a time step <= {:.3g}", dt_ok);
+  if (c.lubrication.enabled && st.c_lub > 0.0) {
+    auto with_lub = [&](double scale) {
+      sus::PairGeometry g = geo;
+      g.xa *= scale;
+      return sus::stability_numbers(c, g, meff, dt).s;
+    };
+    const double f = largest_below(with_lub, 1.0, warn);
+    const double prefactor = f * c.lubrication.prefactor;
+    if (f > 0.0) {
+      // the squeeze term saturates at h~ = delta: the smallest delta that is safe
+      const double dmin = c.lubrication.delta;
+      auto with_delta = [&](double x) {    // x in [0, 1] maps delta .. cut_n
+        sus::PairConstants cc = c;
+        cc.lubrication.delta = dmin + (1.0 - x) * (c.lubrication.cut_n - dmin);
+        return sus::stability_numbers(cc, geo, meff, dt).s;
+      };
+      const double x = largest_below(with_delta, 1.0, warn);
+      const double delta_ok = dmin + (1.0 - x) * (c.lubrication.cut_n - dmin);
+      remedy += fmt::format(", or lubrication delta >= {:.3g} (now {:.3g}), or "
+                            "lubrication/prefactor <= {:.3g} (now {:.3g})",
+                            delta_ok, dmin, prefactor, c.lubrication.prefactor);
+    } else
+      remedy += " (the contact/repulsion terms alone exceed it: lubrication cannot fix it)";
+  }
+  const std::string msg = fmt::format(
+      "{}: {} is {} for explicit integration at time step {:.4g}: stability number S = {:.3g} "
+      "(S = (omega dt)^2/4 + (c dt/m_eff)/2 < 1 for an isolated pair; safe below {:.3g}{}). "
+      "m_eff = {:.4g}; saturated lubrication squeeze X_A(h~ = delta) dt/m_eff = {:.3g}, "
+      "contact dashpot gamma dt/m_eff = {:.3g}, contact omega dt = {:.3g}, tangential omega "
+      "dt = {:.3g}, repulsion omega dt = {:.3g}. Remedy: {} "
+      "(docs/pair_granular_suspension.md, Stability)",
+      command, what, st.s >= hopeless ? "unstable" : "close to the limit", dt, st.s, warn,
+      fluid ? " with a fix lb/freesurface coupling grains by direct forcing" : "", meff,
+      st.c_lub, st.c_contact, st.w_contact, st.w_tangential, st.w_repulsion, remedy);
+  if (fatal && st.s >= hopeless) lmp->error->all(FLERR, msg);
+  if (lmp->comm->me == 0) lmp->error->warning(FLERR, msg);
+  return st.s;
+}
+
+/* ----------------------------------------------------------------------
+   setup: the stability numbers of every type pair with atoms, worst case per type (largest
+   radius, smallest mass), at the time step of this run
+------------------------------------------------------------------------- */
+
+void PairLBFSGranularSuspension::setup()
+{
+  if (update->whichflag != 1) return;    // minimisation: no time step
+  const int n = atom->ntypes;
+  std::vector<double> mloc(n + 1, BIG_MASS), mmin(n + 1, BIG_MASS);
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) mloc[type[i]] = MIN(mloc[type[i]], rmass[i]);
+  MPI_Allreduce(&mloc[1], &mmin[1], n, MPI_DOUBLE, MPI_MIN, world);
+  const bool fatal = update->nsteps > 0;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      if (mmin[i] >= BIG_MASS || mmin[j] >= BIG_MASS || maxrad[i] <= 0.0 || maxrad[j] <= 0.0)
+        continue;
+      const sus::PairConstants &c = consts[i * ntp1 + j];
+      const double meff = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
+      check_stability(lmp, "Pair granular/suspension",
+                      fmt::format("type pair {} {} (radii {:.4g} {:.4g})", i, j, maxrad[i],
+                                  maxrad[j]),
+                      c, sus::pair_geometry(c.lubrication, maxrad[i], maxrad[j]), meff,
+                      update->dt, fatal);
+    }
 }
 
 void PairLBFSGranularSuspension::init_style()

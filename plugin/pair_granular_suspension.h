@@ -29,6 +29,7 @@ class PairLBFSGranularSuspension : public Pair {
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;
+  void setup() override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -58,6 +59,15 @@ class PairLBFSGranularSuspension : public Pair {
                              const lbfs::suspension::PairModel &m);
   // Dynamic viscosity of a fix lb/freesurface, if one exists (returns false otherwise).
   static bool viscosity_from_fluid_fix(class LAMMPS *lmp, double &value);
+  // Explicit-integration stability of one pair (or sphere-wall) model at the time step in use
+  // (docs/pair_granular_suspension.md, "Stability"): a warning above the safe range, an error
+  // (only when `fatal`, i.e. for a run of > 0 steps) when even an isolated pair is unstable.
+  // `what` names the pair in the message; returns the stability number S. Collective.
+  static double check_stability(class LAMMPS *lmp, const std::string &command,
+                                const std::string &what,
+                                const lbfs::suspension::PairConstants &c,
+                                const lbfs::suspension::PairGeometry &geo, double meff,
+                                double dt, bool fatal);
 
  protected:
   double dt;

@@ -278,6 +278,7 @@ struct LubricationConstants {
   double delta = 1e-3, cut_n = 0.0, cut_t = 0.0, cut_r = 0.0;
   double inv_cut_n = 0.0, ln_cut_t = 0.0, ln_cut_r = 0.0;
   double alpha0 = 0.0;    // pi mu_f prefactor (alpha = alpha0 * abar, or alpha0 * a for a wall)
+  double prefactor = 1.0;    // lubrication/prefactor (already in alpha0; for diagnostics)
   double reach = 0.0;
 };
 
@@ -296,6 +297,7 @@ inline LubricationConstants lubrication_constants(const LubricationParams &p, do
   c.ln_cut_t = std::log(p.cut_t);
   c.ln_cut_r = std::log(p.cut_r);
   c.alpha0 = kPi * mu_f * p.prefactor;
+  c.prefactor = p.prefactor;
   c.reach = p.reach();
   return c;
 }
@@ -689,6 +691,65 @@ inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const V
 {
   const PairConstants c = pair_constants(m, mu_f);
   return evaluate_wall(c, wall_geometry(c.lubrication, in.a1), in, n, h, history, dt, update);
+}
+
+// ------------------------------------------------------------------------------------------
+// Explicit-integration stability of one pair (docs/pair_granular_suspension.md, "Stability").
+// LAMMPS's velocity Verlet evaluates the forces with the half-step velocities, so a linear
+// spring k and dashpot c on the reduced mass m_eff advance the relative motion by the matrix
+// [[1, 1], [-K, 1 - C - K]] per step (K = k dt^2/m_eff, C = c dt/m_eff), which is stable
+// (Jury) iff C < 2 and K + 2C < 4, i.e. iff S = K/4 + C/2 < 1. Two worst states are taken:
+//   in contact: k = contact normal stiffness, c = contact dashpot + lubrication squeeze
+//               (saturated at h~ = delta; only with lubrication/contact on);
+//   just outside contact (0 < h -> 0): k = repulsion stiffness F_R/lambda, c = the saturated
+//               squeeze resistance X_A(h~ = delta).
+// Hertz is linearised at an overlap of 10 % of a_eff. The tangential spring acts on the
+// reduced mass of sliding with rotation, (2/7) m_eff for solid spheres.
+// ------------------------------------------------------------------------------------------
+struct StabilityNumbers {
+  double c_lub = 0.0;          // X_A(delta) dt / m_eff (saturated squeeze)
+  double c_contact = 0.0;      // gamma dt / m_eff (contact dashpot)
+  double w_contact = 0.0;      // omega dt of the normal contact spring
+  double w_tangential = 0.0;   // omega dt of the tangential spring
+  double w_repulsion = 0.0;    // omega dt of the repulsion at contact, sqrt(F_R/lambda/m_eff) dt
+  double s = 0.0;              // max(K/4 + C/2) over the two states: < 1 stable (isolated pair)
+};
+
+// saturated squeeze resistance X_A at h~ = delta (both regularisations reach it at h = 0)
+inline double saturated_squeeze(const LubricationConstants &c, const PairGeometry &geo)
+{
+  if (!c.enabled) return 0.0;
+  LubricationConstants cc = c;
+  cc.in_contact = true;
+  return geo.xa * lubrication_gap_terms(cc, geo.abar, 0.0).sn;
+}
+
+// geo = pair_geometry(c.lubrication, a1, a2) (or wall_geometry(c.lubrication, a));
+// meff = m1 m2/(m1 + m2) (m1 for a wall)
+inline StabilityNumbers stability_numbers(const PairConstants &c, const PairGeometry &geo,
+                                          double meff, double dt)
+{
+  StabilityNumbers out;
+  if (!(meff > 0.0) || !(dt > 0.0)) return out;
+  out.c_lub = saturated_squeeze(c.lubrication, geo) * dt / meff;
+  double kc = c.normal.kn, gc = contact_damping(c, meff);
+  if (c.normal.model == NormalModel::Hertz) {
+    const double s = std::sqrt(geo.aeff * 0.1 * geo.aeff);
+    kc = 1.5 * c.normal.kn * s;
+    gc *= s;
+  }
+  out.c_contact = gc * dt / meff;
+  out.w_contact = std::sqrt(kc / meff) * dt;
+  if (c.tangential.enabled) out.w_tangential = std::sqrt(3.5 * c.tangential.kt / meff) * dt;
+  if (c.repulsion.enabled && c.repulsion.lambda > 0.0)
+    out.w_repulsion = std::sqrt(c.repulsion.fr / c.repulsion.lambda / meff) * dt;
+  const double lub_in_contact = c.lubrication.in_contact ? out.c_lub : 0.0;
+  const double s_contact = 0.25 * out.w_contact * out.w_contact +
+      0.5 * (out.c_contact + lub_in_contact);
+  const double s_tangential = 0.25 * out.w_tangential * out.w_tangential;
+  const double s_near = 0.25 * out.w_repulsion * out.w_repulsion + 0.5 * out.c_lub;
+  out.s = std::max(std::max(s_contact, s_tangential), s_near);
+  return out;
 }
 
 }    // namespace lbfs::suspension
