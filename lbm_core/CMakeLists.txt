@@ -20,6 +20,9 @@ target_compile_definitions(lbm_core PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen MPI::MPI_C PRIVATE lbfs_warnings)
 # The stream-collide kernel is memory bound; -O3 lets GCC vectorise the fused row loop.
 target_compile_options(lbm_core PRIVATE $<$<CONFIG:Release>:-O3>)
+# No FMA contraction: the SIMD fast path, its padded tail and the general per-link path must
+# round identically, or results would depend on how rows are split into sub-domains.
+target_compile_options(lbm_core PRIVATE -ffp-contract=off)
 if(LBFS_NATIVE)
   target_compile_options(lbm_core PRIVATE -march=native)
 endif()

@@ -23,33 +23,42 @@ namespace {
 
 // TRT collision with Guo forcing, pair-wise over opposite directions; BGK is wp == wm.
 // u must already contain the F/2 shift.
-inline void collide(double *f, double rho, double ux, double uy, double uz, double fx, double fy,
-                    double fz, double wp, double wm)
+// T is double or a GCC vector of doubles (the explicit-SIMD fast path); scalars broadcast.
+template <class T>
+inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, double wm)
 {
-  const double uu = ux * ux + uy * uy + uz * uz;
-  const double uf = ux * fx + uy * fy + uz * fz;
+  const T uu = ux * ux + uy * uy + uz * uz;
+  const T uf = ux * fx + uy * fy + uz * fz;
   const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
 #pragma GCC unroll 9
   for (int k = 1; k < kQ; k += 2) {
-    const double cu = kCx[k] * ux + kCy[k] * uy + kCz[k] * uz;
-    const double cf = kCx[k] * fx + kCy[k] * fy + kCz[k] * fz;
+    const double cx = kCx[k], cy = kCy[k], cz = kCz[k];
+    const T cu = cx * ux + cy * uy + cz * uz;
+    const T cf = cx * fx + cy * fy + cz * fz;
     const double w = kW[k];
-    const double fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
-    const double eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
-    const double eqm = w * rho * 3.0 * cu;
-    const double dp = wp * (eqp - fp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
-    const double dm = wm * (eqm - fm) + km * w * 3.0 * cf;
+    const T fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
+    const T eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+    const T eqm = w * rho * 3.0 * cu;
+    const T dp = wp * (eqp - fp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
+    const T dm = wm * (eqm - fm) + km * w * 3.0 * cf;
     f[k] += dp + dm;
     f[k + 1] += dp - dm;
   }
   // The rest population closes the mass balance: collision conserves rho exactly in exact
   // arithmetic; taking f0 = rho - sum(others) keeps the rounding of a steady state from
   // adding up step after step (it otherwise drifts ~1e-16 relative per step).
-  double others = 0.0;
-#pragma GCC unroll 18
-  for (int k = 1; k < kQ; ++k) others += f[k];
+  T others = f[1];
+#pragma GCC unroll 17
+  for (int k = 2; k < kQ; ++k) others += f[k];
   f[0] = rho - others;
 }
+
+#if defined(__AVX512F__)
+constexpr int kW8 = 8;
+#else
+constexpr int kW8 = 4;
+#endif
+typedef double V __attribute__((vector_size(kW8 * sizeof(double))));
 
 // Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
 template <bool kNodeForce>
@@ -67,33 +76,62 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   const double *nfy = kNodeForce ? nf + n + base : nullptr;
   const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
   double m = 0.0, um = 0.0;
-#pragma omp simd reduction(+ : m) reduction(max : um)
-  for (int x = 0; x < nx; ++x) {
-    double f[kQ];
+  // Explicit SIMD: the 19 PDFs of kW8 cells stay in registers (GCC's own vectorisation of a
+  // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
+  // vector goes through the same code with padded lanes, so every fast cell is computed by
+  // identical instructions whatever the block's extent: results do not depend on the split.
+  V vm = V{} + 0.0, vum = V{} + 0.0;
+  for (int x0 = 0; x0 < nx; x0 += kW8) {
+    const int len = std::min(kW8, nx - x0);
+    V f[kQ];
+    if (len == kW8) {
 #pragma GCC unroll 19
-    for (int i = 0; i < kQ; ++i) f[i] = src[i][x];
-    double rho = 0.0, jx = 0.0, jy = 0.0, jz = 0.0;
-#pragma GCC unroll 19
-    for (int i = 0; i < kQ; ++i) {
-      rho += f[i];
-      jx += kCx[i] * f[i];
-      jy += kCy[i] * f[i];
-      jz += kCz[i] * f[i];
+      for (int i = 0; i < kQ; ++i) __builtin_memcpy(&f[i], src[i] + x0, sizeof(V));
+    } else {
+      for (int i = 0; i < kQ; ++i) {
+        f[i] = V{} + kW[i];    // padding lanes: fluid at rest, rho = 1 (no division by 0)
+        __builtin_memcpy(&f[i], src[i] + x0, sizeof(double) * len);
+      }
     }
-    double fx = p.force[0], fy = p.force[1], fz = p.force[2];
+    V rho = f[0], jx = f[1] - f[2], jy = f[3] - f[4], jz = f[5] - f[6];
+#pragma GCC unroll 18
+    for (int i = 1; i < kQ; ++i) rho += f[i];
+#pragma GCC unroll 12
+    for (int i = 7; i < kQ; ++i) {
+      if (kCx[i]) jx += double(kCx[i]) * f[i];
+      if (kCy[i]) jy += double(kCy[i]) * f[i];
+      if (kCz[i]) jz += double(kCz[i]) * f[i];
+    }
+    V fx = V{} + p.force[0], fy = V{} + p.force[1], fz = V{} + p.force[2];
     if (kNodeForce) {
-      fx += nfx[x];
-      fy += nfy[x];
-      fz += nfz[x];
+      V t[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0};
+      __builtin_memcpy(&t[0], nfx + x0, sizeof(double) * len);
+      __builtin_memcpy(&t[1], nfy + x0, sizeof(double) * len);
+      __builtin_memcpy(&t[2], nfz + x0, sizeof(double) * len);
+      fx += t[0];
+      fy += t[1];
+      fz += t[2];
     }
-    const double inv = 1.0 / rho;
-    const double ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv,
-                 uz = (jz + 0.5 * fz) * inv;
+    const V inv = 1.0 / rho;
+    const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
     collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
+    const V u2 = ux * ux + uy * uy + uz * uz;
+    if (len == kW8) {
 #pragma GCC unroll 19
-    for (int i = 0; i < kQ; ++i) dst[i][x] = f[i];
-    m += rho;
-    um = std::max(um, ux * ux + uy * uy + uz * uz);
+      for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(V));
+      vm += rho;
+      vum = u2 > vum ? u2 : vum;
+    } else {
+      for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(double) * len);
+      for (int l = 0; l < len; ++l) {
+        m += rho[l];
+        um = std::max(um, u2[l]);
+      }
+    }
+  }
+  for (int l = 0; l < kW8; ++l) {
+    m += vm[l];
+    um = std::max(um, vum[l]);
   }
   mass += m;
   umax2 = std::max(umax2, um);
