@@ -447,7 +447,7 @@ bool PairLBFSGranularSuspension::viscosity_from_fluid_fix(LAMMPS *lmp, double &v
 
 namespace {
 constexpr double kStabilityHopeless = 1.0;         // isolated dry pair provably unstable
-constexpr double kStabilityHopelessFluid = 0.5;    // 2.5x the measured limit with direct forcing
+constexpr double kStabilityHopelessFluid = 0.3;    // measured unstable from S ~ 0.25 (direct forcing)
 constexpr double kStabilityWarn = 0.5;
 constexpr double kStabilityWarnFluid = 0.1;
 
