@@ -28,7 +28,7 @@ Block::Block(const DomainSpec &domain, Int3 offset, Int3 extent)
     if (offset[d] < 0 || offset[d] + extent[d] > domain.size[d])
       throw Error("lbfs::Block: sub-box lies outside the global box");
   }
-  sx_ = extent.x + 2;
+  sx_ = (extent.x + kPadX + 1 + 7) / 8 * 8;    // room for the +x ghost, multiple of 8
   sy_ = extent.y + 2;
   sz_ = extent.z + 2;
   n_ = static_cast<std::size_t>(sx_) * sy_ * sz_;
@@ -49,7 +49,7 @@ Int3 Block::coords(std::size_t n) const
   const int x = static_cast<int>(n % sx_);
   const int y = static_cast<int>((n / sx_) % sy_);
   const int z = static_cast<int>(n / (static_cast<std::size_t>(sx_) * sy_));
-  return {x - 1, y - 1, z - 1};
+  return {x - kPadX, y - 1, z - 1};
 }
 
 bool Block::contains_global(Int3 g) const

@@ -43,13 +43,17 @@ class Block {
   const DomainSpec &domain() const { return domain_; }
   Int3 offset() const { return offset_; }
   Int3 extent() const { return extent_; }
-  Int3 stride_extent() const { return {sx_, sy_, sz_}; }
+  Int3 stride_extent() const { return {sx_, sy_, sz_}; }    // row length includes padding
   std::size_t ncells() const { return n_; }    // including ghosts
 
-  // Local coordinates run from -1 to extent (ghosts included).
+  // Local coordinates run from -1 to extent (ghosts included). Rows are padded so that x = 0
+  // of every row is 64-byte aligned (kPadX cells before it, row length a multiple of 8): the
+  // SIMD kernel then stores full cache lines with streaming stores. Padding cells are never
+  // read or written by lbm_core; iterate with index(), not over 0..ncells().
+  static constexpr int kPadX = 8;
   std::size_t index(int x, int y, int z) const
   {
-    return static_cast<std::size_t>(x + 1) +
+    return static_cast<std::size_t>(x + kPadX) +
            static_cast<std::size_t>(sx_) *
                (static_cast<std::size_t>(y + 1) + static_cast<std::size_t>(sy_) * (z + 1));
   }

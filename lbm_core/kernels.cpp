@@ -1,6 +1,10 @@
 #include "kernels.h"
 
 #include <algorithm>
+#include <cstdint>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #include <cmath>
 #include <vector>
 
@@ -60,6 +64,19 @@ constexpr int kW8 = 4;
 #endif
 typedef double V __attribute__((vector_size(kW8 * sizeof(double))));
 
+// Streaming (non-temporal) store of one full vector to an aligned address: skips the
+// write-allocate read of the destination line (456 -> 304 B of traffic per update).
+inline void stream_store(double *p, const V &v)
+{
+#if defined(__AVX512F__)
+  _mm512_stream_pd(p, reinterpret_cast<const __m512d &>(v));
+#elif defined(__AVX__)
+  _mm256_stream_pd(p, reinterpret_cast<const __m256d &>(v));
+#else
+  __builtin_memcpy(p, &v, sizeof(V));
+#endif
+}
+
 // Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
 template <bool kNodeForce>
 void fast_row(const Block &b, const double *a, double *out, std::size_t base, int nx,
@@ -80,6 +97,8 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
   // vector goes through the same code with padded lanes, so every fast cell is computed by
   // identical instructions whatever the block's extent: results do not depend on the split.
+  // Rows start 64-byte aligned (Block pads them) unless a wall moved the span start to x = 1.
+  const bool aligned = (reinterpret_cast<std::uintptr_t>(dst[0]) % sizeof(V)) == 0;
   V vm = V{} + 0.0, vum = V{} + 0.0;
   for (int x0 = 0; x0 < nx; x0 += kW8) {
     const int len = std::min(kW8, nx - x0);
@@ -117,8 +136,13 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
     collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
     const V u2 = ux * ux + uy * uy + uz * uz;
     if (len == kW8) {
+      if (aligned) {
 #pragma GCC unroll 19
-      for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(V));
+        for (int i = 0; i < kQ; ++i) stream_store(dst[i] + x0, f[i]);
+      } else {
+#pragma GCC unroll 19
+        for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(V));
+      }
       vm += rho;
       vum = u2 > vum ? u2 : vum;
     } else {
@@ -133,6 +157,9 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
     m += vm[l];
     um = std::max(um, vum[l]);
   }
+#if defined(__AVX__)
+  if (aligned) _mm_sfence();    // streaming stores are weakly ordered: publish them
+#endif
   mass += m;
   umax2 = std::max(umax2, um);
 }
@@ -355,11 +382,11 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
 #pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
-    const std::uint16_t *fl = b.flags.data() + static_cast<std::size_t>(r) * se.x;
+    const std::uint16_t *fl = b.flags.data() + b.index(-1, r % se.y - 1, r / se.y - 1);
     bool all = true;
-    for (int x = 1; x < se.x - 1; ++x) all = all && fl[x] == kLiquid;
+    for (int x = 1; x <= e.x; ++x) all = all && fl[x] == kLiquid;
     row_liquid[r] = static_cast<unsigned char>((all ? 1 : 0) | (fl[0] == kLiquid ? 2 : 0) |
-                                               (fl[se.x - 1] == kLiquid ? 4 : 0));
+                                               (fl[e.x + 1] == kLiquid ? 4 : 0));
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
 
