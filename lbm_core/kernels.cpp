@@ -376,17 +376,25 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   const Int3 se = b.stride_extent();
   const double *a = b.pdf();
   double *out = b.pdf_next();
-  // Per row (ghost rows included): bit 0 = all interior cells plain liquid, bit 1 = the -x ghost
-  // is, bit 2 = the +x ghost is. Walls at the x faces then only push the two end cells of a row
-  // off the fast path, not the whole row.
+  // liq: 1 per plain-liquid cell, rows of e.x + 2 bytes (x = -1 .. e.x), ghost rows included.
+  // row_liquid: 1 if a whole row (ghost ends included) is plain liquid. A cell takes the fast
+  // path when its 3 x 3 x 3 neighbourhood is plain liquid, so an interface or a wall only
+  // pushes its own neighbours onto the general per-link path, not whole rows.
+  const std::size_t rl = static_cast<std::size_t>(e.x) + 2;
+  static thread_local std::vector<unsigned char> liq_buf;
+  liq_buf.resize(rl * se.y * se.z);
+  unsigned char *liq = liq_buf.data();
   std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
 #pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
     const std::uint16_t *fl = b.flags.data() + b.index(-1, r % se.y - 1, r / se.y - 1);
-    bool all = true;
-    for (int x = 1; x <= e.x; ++x) all = all && fl[x] == kLiquid;
-    row_liquid[r] = static_cast<unsigned char>((all ? 1 : 0) | (fl[0] == kLiquid ? 2 : 0) |
-                                               (fl[e.x + 1] == kLiquid ? 4 : 0));
+    unsigned char *L = liq + rl * r;
+    unsigned char all = 1;
+    for (std::size_t x = 0; x < rl; ++x) {
+      L[x] = fl[x] == kLiquid;
+      all &= L[x];
+    }
+    row_liquid[r] = all;
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
 
@@ -398,29 +406,45 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     reduction(max : um) reduction(|| : bad) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
-      unsigned char bits = 7;
+      bool whole = true;
       for (int dz = 0; dz < 3; ++dz)
-        for (int dy = 0; dy < 3; ++dy) bits &= row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
+        for (int dy = 0; dy < 3; ++dy) whole = whole && row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
       const std::size_t base = b.index(0, y, z);
-      // Fast span [lo, hi): cells whose whole neighbourhood is plain liquid.
-      const int lo = (bits & 1) ? ((bits & 2) ? 0 : 1) : e.x;
-      const int hi = (bits & 1) ? ((bits & 4) ? e.x : e.x - 1) : e.x;
-      if (lo < hi) {
+      auto run_fast = [&](int x0, int len) {
         double m = 0.0, u2 = 0.0;
         if (nf)
-          fast_row<true>(b, a, out, base + lo, hi - lo, p, nf, m, u2);
+          fast_row<true>(b, a, out, base + x0, len, p, nf, m, u2);
         else
-          fast_row<false>(b, a, out, base + lo, hi - lo, p, nullptr, m, u2);
+          fast_row<false>(b, a, out, base + x0, len, p, nullptr, m, u2);
         lm += m;
         um = std::max(um, u2);
         if (!std::isfinite(m) || !std::isfinite(u2)) bad = true;
+      };
+      if (whole) {
+        run_fast(0, e.x);
+        continue;
       }
+      // Per-cell mask of this row, then alternate fast spans and general cells.
+      static thread_local std::vector<unsigned char> mask_buf;
+      mask_buf.assign(static_cast<std::size_t>(e.x), 1);
+      unsigned char *mask = mask_buf.data();
+      for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy) {
+          const unsigned char *L = liq + rl * (static_cast<std::size_t>(y + dy) + se.y * (z + dz));
+          for (int x = 0; x < e.x; ++x) mask[x] &= L[x] & L[x + 1] & L[x + 2];
+        }
       KernelStats st;
-      for (int x = 0; x < e.x; ++x) {
-        if (x == lo && lo < hi) x = hi;    // skip the fast span
-        if (x >= e.x) break;
+      for (int x = 0; x < e.x;) {
+        if (mask[x]) {
+          int x1 = x;
+          while (x1 < e.x && mask[x1]) ++x1;
+          run_fast(x, x1 - x);
+          x = x1;
+          continue;
+        }
         const std::uint8_t t = b.type(base + x);
         if (t == kLiquid || t == kInterface) general_cell(b, a, out, base + x, x, y, z, p, st);
+        ++x;
       }
       lm += st.liquid_mass;
       im += st.interface_mass;
