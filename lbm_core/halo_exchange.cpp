@@ -16,12 +16,16 @@ template <class Fn> void for_region(const Block &b, const Region &r, Fn fn)
     }
 }
 
+// Components are independent slabs: large messages (the 19 PDF slabs) copy them in parallel.
 template <class T>
 void pack_typed(const T *data, std::size_t nc, int ncomp, const Block &b, const Region &r, T *out)
 {
+  const std::size_t cnt = r.count();
+#pragma omp parallel for schedule(static) if (cnt * ncomp > 65536)
   for (int c = 0; c < ncomp; ++c) {
     const T *src = data + c * nc;
-    for_region(b, r, [&](std::size_t n) { *out++ = src[n]; });
+    T *o = out + c * cnt;
+    for_region(b, r, [&](std::size_t n) { *o++ = src[n]; });
   }
 }
 
@@ -29,12 +33,15 @@ template <class T>
 void unpack_typed(T *data, std::size_t nc, int ncomp, const Block &b, const Region &r,
                   const T *in, bool add)
 {
+  const std::size_t cnt = r.count();
+#pragma omp parallel for schedule(static) if (cnt * ncomp > 65536)
   for (int c = 0; c < ncomp; ++c) {
     T *dst = data + c * nc;
+    const T *i = in + c * cnt;
     if (add)
-      for_region(b, r, [&](std::size_t n) { dst[n] = static_cast<T>(dst[n] + *in++); });
+      for_region(b, r, [&](std::size_t n) { dst[n] = static_cast<T>(dst[n] + *i++); });
     else
-      for_region(b, r, [&](std::size_t n) { dst[n] = *in++; });
+      for_region(b, r, [&](std::size_t n) { dst[n] = *i++; });
   }
 }
 
