@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
-#if defined(__AVX__)
+#if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 #include <cmath>
@@ -59,8 +59,10 @@ inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, 
 
 #if defined(__AVX512F__)
 constexpr int kW8 = 8;
-#else
+#elif defined(__AVX__)
 constexpr int kW8 = 4;
+#else
+constexpr int kW8 = 2;    // SSE2: 16 registers; wider vectors would spill the 19 PDFs
 #endif
 typedef double V __attribute__((vector_size(kW8 * sizeof(double))));
 
@@ -72,6 +74,8 @@ inline void stream_store(double *p, const V &v)
   _mm512_stream_pd(p, reinterpret_cast<const __m512d &>(v));
 #elif defined(__AVX__)
   _mm256_stream_pd(p, reinterpret_cast<const __m256d &>(v));
+#elif defined(__SSE2__)
+  _mm_stream_pd(p, reinterpret_cast<const __m128d &>(v));
 #else
   __builtin_memcpy(p, &v, sizeof(V));
 #endif
@@ -157,7 +161,7 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
     m += vm[l];
     um = std::max(um, vum[l]);
   }
-#if defined(__AVX__)
+#if defined(__SSE2__)
   if (aligned) _mm_sfence();    // streaming stores are weakly ordered: publish them
 #endif
   mass += m;
