@@ -386,10 +386,9 @@ TEST(FixLBFreeSurface, RegionColumnCollapsesConservingMass)
   EXPECT_GT(umax, 1e-3); // it moves
 }
 
-// Known lbm_core issue (reported to its owner): free-slip walls touching a free surface do not
-// conserve mass (measured +0.8 % over 400 steps with free-slip side walls, -0.8 % with a
-// free-slip bottom); a liquid-filled box with free-slip walls does. Enable once fixed.
-TEST(FixLBFreeSurface, DISABLED_FreeSlipWallsConserveMassWithFreeSurface)
+// Free-slip walls touching the free surface must exchange mass along their mirrored links
+// (before the lbm_core fix this drifted +0.8 % over 400 steps with free-slip side walls).
+TEST(FixLBFreeSurface, FreeSlipWallsConserveMassWithFreeSurface)
 {
   double n0, n1, umax, m0;
   EXPECT_LT(dam_break("walls x freeslip zlo freeslip", &n0, &n1, &umax, &m0), 1e-12);
