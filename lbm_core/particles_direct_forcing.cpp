@@ -1,5 +1,9 @@
 #include "particles_direct_forcing.h"
 
+#include "particles_geometry.h"
+
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -12,8 +16,7 @@ using particles::cross;
 DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(options)
 {
   fluid.enable_node_force();
-  entries_.resize(fluid.blocks().size());
-  written_.resize(fluid.blocks().size());
+  nblocks_ = fluid.blocks().size();
 }
 
 void DirectForcing::set_particles(const SphereState *p, std::size_t n)
@@ -34,105 +37,180 @@ void DirectForcing::set_particles(const SphereState *p, std::size_t n)
 void DirectForcing::before_stream(Fluid &fluid)
 {
   std::vector<Block> &blocks = fluid.blocks();
+  const std::size_t np = parts_.size();
+  stats_ = DirectForcingStats{};
+  // This call's lists become last call's; the new lists reuse the capacity of older ones.
+  lists_.swap(old_);
+  std::swap(old_n_, last_n_);
+  last_n_ = np;
+  lists_.resize(nblocks_ * np);
+
+  long long nl = 0, ni = 0, ns = 0;
+  const long long npl = static_cast<long long>(np);
+#pragma omp parallel for schedule(dynamic, 8) reduction(+ : nl, ni, ns)
+  for (long long k = 0; k < npl; ++k) {
+    DirectForcingStats st;
+    gather_particle(fluid, static_cast<std::size_t>(k), st);
+    nl += st.nodes_liquid;
+    ni += st.nodes_interface;
+    ns += st.nodes_skipped;
+  }
+  stats_.nodes_liquid = nl;
+  stats_.nodes_interface = ni;
+  stats_.nodes_skipped = ns;
+  // Scatter the reaction (after every node was gathered: the gather reads no node force, but the
+  // order keeps this stage free of read/write overlaps).
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) scatter_block(blocks[bi], bi);
+  for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
+}
+
+// Nodes of particle k on every block: entries (this call's lists_), load and outside flag. Only
+// touches data of particle k, so particles run in parallel; the sums run in the fixed order
+// block, image, z, y, x, and per node over the directions 0..18.
+void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st)
+{
+  std::vector<Block> &blocks = fluid.blocks();
   const FluidParams &fp = fluid.params();
   const double g[3] = {fp.rho0 * fp.gravity[0], fp.rho0 * fp.gravity[1], fp.rho0 * fp.gravity[2]};
-  stats_ = DirectForcingStats{};
-  for (SphereLoad &l : loads_) l = SphereLoad{};
-  std::fill(outside_.begin(), outside_.end(), 0);
-
+  const std::size_t np = parts_.size();
+  const SphereState &p = parts_[k];
+  const double r2 = p.radius * p.radius;
+  SphereLoad &load = loads_[k];
+  load = SphereLoad{};
+  unsigned char outside = 0;
+  constexpr int kChunk = 32;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-    Block &b = blocks[bi];
+    const Block &b = blocks[bi];
     const std::size_t n = b.ncells();
     const double *a = b.pdf();
-    const DomainSpec &dom = b.domain();
     const Int3 e = b.extent(), o = b.offset();
-    std::vector<Entry> &ent = entries_[bi];
-    ent.clear();
-    for (std::size_t k = 0; k < parts_.size(); ++k) {
-      const SphereState &p = parts_[k];
-      const double r2 = p.radius * p.radius;
-      SphereLoad &load = loads_[k];
-      int img0[3], nimg[3];
-      for (int d = 0; d < 3; ++d) {
-        img0[d] = dom.periodic(d) ? -1 : 0;
-        nimg[d] = dom.periodic(d) ? 3 : 1;
-      }
-      for (int iz = 0; iz < nimg[2]; ++iz)
-        for (int iy = 0; iy < nimg[1]; ++iy)
-          for (int ix = 0; ix < nimg[0]; ++ix) {
-            const int im[3] = {img0[0] + ix, img0[1] + iy, img0[2] + iz};
-            double cen[3];
-            int lo[3], hi[3];
-            bool empty = false;
-            for (int d = 0; d < 3; ++d) {
-              cen[d] = p.x[d] + im[d] * dom.size[d];
-              lo[d] = std::max(0, static_cast<int>(std::ceil(cen[d] - o[d] - p.radius)));
-              hi[d] = std::min(e[d] - 1, static_cast<int>(std::floor(cen[d] - o[d] + p.radius)));
-              empty = empty || lo[d] > hi[d];
+    NodeList &list = lists_[bi * np + k];
+    list.e.clear();
+    list.cmin = static_cast<std::size_t>(-1);
+    list.cmax = 0;
+    particles::for_each_image_box(b.domain(), o, e, 0, p.x, p.radius, [&](const double cen[3], const int lo[3], const int hi[3]) {
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          const double ry = y + o.y - cen[1], rz = z + o.z - cen[2];
+          auto inside = [&](int x) {
+            const double rx = x + o.x - cen[0];
+            return rx * rx + ry * ry + rz * rz < r2;    // same expression as the voxelisation
+          };
+          int xa = lo[0], xb = hi[0];
+          while (xa <= xb && !inside(xa)) ++xa;
+          while (xb >= xa && !inside(xb)) --xb;
+          if (xa > xb) continue;
+          // The PDFs were last written by the kernel's streaming stores (not in cache) and a
+          // row of a small sphere is too short for the hardware prefetcher: fetch the next
+          // row's 19 source rows while this one is summed.
+          {
+            const int yn = y < hi[1] ? y + 1 : lo[1], zn = y < hi[1] ? z : z + 1;
+            if (zn <= hi[2]) {
+              const std::size_t cn = b.index(xa, yn, zn);
+              for (int i = 0; i < kQ; ++i) {
+                const double *pr = a + i * n + (cn - b.neighbour_offset(i));
+                __builtin_prefetch(pr);
+                __builtin_prefetch(pr + (xb - xa));
+              }
             }
-            if (empty) continue;
-            for (int z = lo[2]; z <= hi[2]; ++z)
-              for (int y = lo[1]; y <= hi[1]; ++y)
-                for (int x = lo[0]; x <= hi[0]; ++x) {
-                  const double r[3] = {x + o.x - cen[0], y + o.y - cen[1], z + o.z - cen[2]};
-                  if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] >= r2) continue;
-                  const std::size_t c = b.index(x, y, z);
-                  const std::uint8_t t = b.type(c);
-                  double w = 1.0;
-                  if (t == kLiquid) {
-                    ++stats_.nodes_liquid;
-                  } else if (t == kInterface) {
-                    w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
-                    ++stats_.nodes_interface;
-                    outside_[k] = 1;
-                  } else {
-                    ++stats_.nodes_skipped;
-                    outside_[k] = 1;
-                    continue;
-                  }
-                  // Pre-collision state of the coming step: pull the post-collision PDFs as
-                  // stream_collide will (links from solids and gas approximated by bounce-back).
-                  double rho = 0.0, j[3] = {0, 0, 0};
-                  for (int i = 0; i < kQ; ++i) {
-                    const std::size_t src = c - b.neighbour_offset(i);
-                    const double v = is_fluid(b.type(src)) ? a[i * n + src] : a[opposite(i) * n + c];
-                    rho += v;
-                    j[0] += kCx[i] * v;
-                    j[1] += kCy[i] * v;
-                    j[2] += kCz[i] * v;
-                  }
-                  const double wg = t == kInterface ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
-                  double wr[3];
-                  cross(p.omega, r, wr);
-                  Entry en{c, {0, 0, 0}};
-                  for (int d = 0; d < 3; ++d) {
-                    const double uf = (j[d] + 0.5 * g[d] * wg) / rho;    // u of the collision, no DF
-                    en.f[d] = w * rho * (uf - p.v[d] - wr[d]);
-                    load.force[d] += en.f[d];
-                  }
-                  double tq[3];
-                  cross(r, en.f, tq);
-                  for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
-                  ent.push_back(en);
-                }
           }
-    }
+          for (int x0 = xa; x0 <= xb; x0 += kChunk) {
+            const int len = std::min(kChunk, xb - x0 + 1);
+            const std::size_t c0 = b.index(x0, y, z);
+            // Pre-collision moments of the coming step: pull the post-collision PDFs as
+            // stream_collide will (links from solids and gas approximated by bounce-back).
+            double rho[kChunk], jx[kChunk], jy[kChunk], jz[kChunk];
+            for (int q = 0; q < len; ++q) {
+              const std::size_t c = c0 + q;
+              double sr = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+              for (int i = 0; i < kQ; ++i) {
+                const std::size_t src = c - b.neighbour_offset(i);
+                const double v = is_fluid(b.type(src)) ? a[i * n + src] : a[opposite(i) * n + c];
+                sr += v;
+                sx += kCx[i] * v;
+                sy += kCy[i] * v;
+                sz += kCz[i] * v;
+              }
+              rho[q] = sr;
+              jx[q] = sx;
+              jy[q] = sy;
+              jz[q] = sz;
+            }
+            for (int q = 0; q < len; ++q) {
+              const int x = x0 + q;
+              if (!inside(x)) continue;
+              const std::size_t c = c0 + q;
+              const std::uint8_t t = b.type(c);
+              double w = 1.0;
+              if (t == kLiquid) {
+                ++st.nodes_liquid;
+              } else if (t == kInterface) {
+                w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+                ++st.nodes_interface;
+                outside = 1;
+              } else {
+                ++st.nodes_skipped;
+                outside = 1;
+                continue;
+              }
+              const double r[3] = {x + o.x - cen[0], ry, rz};
+              const double j[3] = {jx[q], jy[q], jz[q]};
+              const double wg = t == kInterface ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+              double wr[3];
+              cross(p.omega, r, wr);
+              Entry en{c, {0, 0, 0}};
+              for (int d = 0; d < 3; ++d) {
+                const double uf = (j[d] + 0.5 * g[d] * wg) / rho[q];    // u of the collision, no DF
+                en.f[d] = w * rho[q] * (uf - p.v[d] - wr[d]);
+                load.force[d] += en.f[d];
+              }
+              double tq[3];
+              cross(r, en.f, tq);
+              for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
+              list.e.push_back(en);
+              list.cmin = std::min(list.cmin, c);
+              list.cmax = std::max(list.cmax, c);
+            }
+          }
+        }
+    });
   }
-  // Scatter the reaction only after every node read the old node force.
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-    Block &b = blocks[bi];
-    const std::size_t n = b.ncells();
-    if (opt_.owns_node_force) {
-      for (std::size_t c : written_[bi])
-        for (int d = 0; d < 3; ++d) b.node_force[d * n + c] = 0.0;
-      written_[bi].clear();
-    }
-    for (const Entry &en : entries_[bi]) {
-      for (int d = 0; d < 3; ++d) b.node_force[d * n + en.cell] -= en.f[d];
-      if (opt_.owns_node_force) written_[bi].push_back(en.cell);
-    }
+  outside_[k] = outside;
+}
+
+// node_force of block bi: remove last call's contribution (owns_node_force), add this call's.
+// Threads own disjoint ranges of cell indices and walk all particles in index order, so every
+// cell receives its contributions in particle order whatever the number of threads.
+void DirectForcing::scatter_block(Block &b, std::size_t bi)
+{
+  const std::size_t n = b.ncells();
+  double *nf = b.node_force.data();
+  const std::size_t np = parts_.size();
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t clo = n / nt * t + std::min(t, n % nt);
+    const std::size_t chi = clo + n / nt + (t < n % nt ? 1 : 0);
+    auto visit = [&](const NodeList &l, auto &&op) {
+      if (l.e.empty() || l.cmax < clo || l.cmin >= chi) return;
+      if (l.cmin >= clo && l.cmax < chi) {
+        for (const Entry &en : l.e) op(en);
+      } else {
+        for (const Entry &en : l.e)
+          if (en.cell >= clo && en.cell < chi) op(en);
+      }
+    };
+    if (opt_.owns_node_force && old_n_ > 0)
+      for (std::size_t k = 0; k < old_n_; ++k)
+        visit(old_[bi * old_n_ + k], [&](const Entry &en) {
+          for (int d = 0; d < 3; ++d) nf[d * n + en.cell] = 0.0;
+        });
+    for (std::size_t k = 0; k < np; ++k)
+      visit(lists_[bi * np + k], [&](const Entry &en) {
+        for (int d = 0; d < 3; ++d) nf[d * n + en.cell] -= en.f[d];
+      });
   }
-  for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
 }
 
 }    // namespace lbfs

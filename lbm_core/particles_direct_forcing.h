@@ -20,6 +20,12 @@
 // (one step lag) is unstable: a streaming mode that reverses momentum grows by ~-2 per step
 // (measured: a fixed sphere blew up within 20 steps).
 //
+// Threads (OpenMP): the nodes are gathered in parallel over particles, each particle's nodes
+// summed by one thread in a fixed order, so loads() are bitwise the same for every thread
+// count; the reaction is scattered in parallel over disjoint slabs of cells, each cell's
+// contributions added in particle order (overlapping particles included), so node_force is
+// bitwise independent of the thread count too.
+//
 // Use as StepHooks::before_stream (after MovingSpheres::before_stream when both are used).
 // Only interior nodes of each block contribute, so the caller sums loads() over processes.
 
@@ -62,12 +68,23 @@ class DirectForcing {
     std::size_t cell;
     double f[3];    // force on the particle (the fluid gets minus this)
   };
+  // The nodes of one particle on one block, in visiting order (image, z, y, x), and the range
+  // of their cell indices (for the slab-parallel scatter).
+  struct NodeList {
+    std::vector<Entry> e;
+    std::size_t cmin = 0, cmax = 0;
+  };
+  void gather_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st);
+  void scatter_block(Block &b, std::size_t bi);
+
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
   std::vector<SphereLoad> loads_;
   std::vector<unsigned char> outside_;
-  std::vector<std::vector<Entry>> entries_;    // per block
-  std::vector<std::vector<std::size_t>> written_;    // per block: nodes written last call
+  // lists_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's
+  // (old_n_ particles), whose node forces this call removes. Capacities are kept between calls.
+  std::vector<NodeList> lists_, old_;
+  std::size_t old_n_ = 0, last_n_ = 0, nblocks_ = 0;
   DirectForcingStats stats_;
 };
 

@@ -1,6 +1,7 @@
 #include "particles_moving_spheres.h"
 
 #include "kernels.h"
+#include "particles_geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,39 +84,22 @@ void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
     const SphereState &sp = spheres_[k];
     const double r2 = sp.radius * sp.radius;
     // Periodic images of the centre that can touch the block (ghosts included).
-    int nimg[3], img0[3];
-    for (int d = 0; d < 3; ++d) {
-      img0[d] = dom.periodic(d) ? -1 : 0;
-      nimg[d] = dom.periodic(d) ? 3 : 1;
-    }
-    for (int iz = 0; iz < nimg[2]; ++iz)
-      for (int iy = 0; iy < nimg[1]; ++iy)
-        for (int ix = 0; ix < nimg[0]; ++ix) {
-          const int im[3] = {img0[0] + ix, img0[1] + iy, img0[2] + iz};
-          int lo[3], hi[3];
-          bool empty = false;
-          for (int d = 0; d < 3; ++d) {
-            const double c = sp.x[d] + im[d] * dom.size[d] - o[d];
-            lo[d] = std::max(-1, static_cast<int>(std::ceil(c - sp.radius)));
-            hi[d] = std::min(e[d], static_cast<int>(std::floor(c + sp.radius)));
-            empty = empty || lo[d] > hi[d];
+    particles::for_each_image_box(dom, o, e, 1, sp.x, sp.radius, [&](const double cen[3], const int lo[3], const int hi[3]) {
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          const double dy = y + o.y - cen[1], dz = z + o.z - cen[2];
+          std::size_t c = b.index(lo[0], y, z);
+          for (int x = lo[0]; x <= hi[0]; ++x, ++c) {
+            const double dx = x + o.x - cen[0];
+            if (dx * dx + dy * dy + dz * dz >= r2) continue;
+            if (s.next[c] >= 0) continue;
+            const std::uint8_t t = b.type(c);
+            if (is_solid(t) && s.owner[c] < 0) continue;    // wall, obstacle, foreign solid
+            s.next[c] = static_cast<int>(k);
+            s.next_cells.push_back(c);
           }
-          if (empty) continue;
-          for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-              for (int x = lo[0]; x <= hi[0]; ++x) {
-                const double dx = x + o.x - (sp.x[0] + im[0] * dom.size.x);
-                const double dy = y + o.y - (sp.x[1] + im[1] * dom.size.y);
-                const double dz = z + o.z - (sp.x[2] + im[2] * dom.size.z);
-                if (dx * dx + dy * dy + dz * dz >= r2) continue;
-                const std::size_t c = b.index(x, y, z);
-                if (s.next[c] >= 0) continue;
-                const std::uint8_t t = b.type(c);
-                if (is_solid(t) && s.owner[c] < 0) continue;    // wall, obstacle, foreign solid
-                s.next[c] = static_cast<int>(k);
-                s.next_cells.push_back(c);
-              }
         }
+    });
   }
 }
 
@@ -274,6 +258,10 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   if (conserve) fluid.add_to_excess_pool(stats_.covered_mass - stats_.uncovered_mass);
 }
 
+// Link-wise momentum exchange. The links of each solid cell are summed by one thread into the
+// cell's partial load (OpenMP over the solid cells); the partial loads are then added to the
+// spheres serially in the order of the cell list, so loads() are bitwise the same for any
+// number of threads.
 void MovingSpheres::compute_loads(Fluid &fluid)
 {
   const double rho_gas = fluid.params().rho_gas;
@@ -283,16 +271,21 @@ void MovingSpheres::compute_loads(Fluid &fluid)
   std::vector<Block> &blocks = fluid.blocks();
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
-    const BlockState &s = state_[bi];
+    BlockState &s = state_[bi];
     const std::size_t n = b.ncells();
     const double *a = b.pdf();
     const DomainSpec &dom = b.domain();
     const Int3 o = b.offset();
-    for (std::size_t sc : s.cells) {
-      const int k = s.owner[sc];
+    const long long ncell = static_cast<long long>(s.cells.size());
+    s.partial.resize(s.cells.size());
+#pragma omp parallel for schedule(static)
+    for (long long j = 0; j < ncell; ++j) {
+      const std::size_t sc = s.cells[static_cast<std::size_t>(j)];
+      CellLoad &cl = s.partial[static_cast<std::size_t>(j)];
+      cl = CellLoad{};
+      const SphereState &sp = spheres_[s.owner[sc]];
       const Int3 ls = b.coords(sc);
-      const SphereState &sp = spheres_[k];
-      SphereLoad &load = loads_[k];
+      const double us[3] = {b.solid_velocity[sc], b.solid_velocity[n + sc], b.solid_velocity[2 * n + sc]};
       for (int i = 1; i < kQ; ++i) {
         // Fluid cell c = s + c_i pulls direction i from the solid s (as in stream_collide).
         const Int3 lc{ls.x + kCx[i], ls.y + kCy[i], ls.z + kCz[i]};
@@ -304,8 +297,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
         const double out_pop = a[io * n + c];
         double rho = 0.0;
         for (int q = 0; q < kQ; ++q) rho += a[q * n + c];
-        const double uw_dot = kCx[i] * b.solid_velocity[sc] + kCy[i] * b.solid_velocity[n + sc] +
-                              kCz[i] * b.solid_velocity[2 * n + sc];
+        const double uw_dot = kCx[i] * us[0] + kCy[i] * us[1] + kCz[i] * us[2];
         const double ladd_term = 6.0 * kW[i] * rho * uw_dot;
         const double f_in = out_pop + ladd_term;
         const double g = -(out_pop + f_in) + 2.0 * kW[i] * rho_gas;
@@ -317,12 +309,23 @@ void MovingSpheres::compute_loads(Fluid &fluid)
         double tq[3];
         cross(r, mom, tq);
         for (int d = 0; d < 3; ++d) {
-          load.force[d] += mom[d];
-          load.torque[d] += tq[d];
+          cl.force[d] += mom[d];
+          cl.torque[d] += tq[d];
         }
-        if (t == kLiquid) ladd += ladd_term;
-        ++links;
+        if (t == kLiquid) cl.ladd += ladd_term;
+        ++cl.links;
       }
+    }
+    for (std::size_t j = 0; j < s.cells.size(); ++j) {
+      const CellLoad &cl = s.partial[j];
+      if (cl.links == 0) continue;
+      SphereLoad &load = loads_[s.owner[s.cells[j]]];
+      for (int d = 0; d < 3; ++d) {
+        load.force[d] += cl.force[d];
+        load.torque[d] += cl.torque[d];
+      }
+      ladd += cl.ladd;
+      links += cl.links;
     }
   }
   stats_.ladd_mass = ladd;

@@ -63,10 +63,16 @@ class MovingSpheres {
   std::size_t size() const { return spheres_.size(); }
 
  private:
+  struct CellLoad {    // links of one solid cell, summed by one thread
+    double force[3] = {0, 0, 0}, torque[3] = {0, 0, 0};
+    double ladd = 0.0;
+    long long links = 0;
+  };
   struct BlockState {
     std::vector<int> owner;        // sphere covering the cell (-1: none), ghosts included
     std::vector<int> next;         // scratch for the new voxelisation
     std::vector<std::size_t> cells, next_cells;
+    std::vector<CellLoad> partial;    // per entry of cells, scratch of compute_loads()
   };
   void revoxelise(Fluid &fluid, bool conserve);
   void compute_loads(Fluid &fluid);

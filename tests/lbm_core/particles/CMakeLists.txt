@@ -3,11 +3,13 @@
 # (A ';' list does not survive gtest_discover_tests' PROPERTIES, so the common labels are set on
 # the directory and only `long` per executable.)
 set_property(DIRECTORY APPEND PROPERTY LABELS lbm_core particles)
-add_executable(lbm_core_particles_tests test_particles_unit.cpp test_particles_flow.cpp)
+add_executable(lbm_core_particles_tests test_particles_unit.cpp test_particles_flow.cpp
+                                       test_particles_threads.cpp)
 target_include_directories(lbm_core_particles_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(lbm_core_particles_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 # One OpenMP thread: on the shared 2-core CI/dev machine spinning OpenMP barriers made these
 # small boxes ~8x slower with 2 threads; the tests check physics, not threading.
+# ParticlesThreads sets its own thread counts (omp_set_num_threads: 1, then 2).
 gtest_discover_tests(lbm_core_particles_tests PROPERTIES
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 
