@@ -45,6 +45,30 @@ void unpack_typed(T *data, std::size_t nc, int ncomp, const Block &b, const Regi
   }
 }
 
+// dst[region rd] = src[region rs] for the listed components (same shape): rows of the two
+// regions in step, work items (component, z plane) shared among the threads.
+template <class T>
+void copy_region(const T *src, std::size_t ncs, const Block &bs, const Region &rs, T *dst,
+                 std::size_t ncd, const Block &bd, const Region &rd, const int *comps, int ncomp)
+{
+  const int nz = rs.hi.z - rs.lo.z, ny = rs.hi.y - rs.lo.y, nx = rs.hi.x - rs.lo.x;
+  const int items = ncomp * nz;
+#pragma omp parallel for schedule(static) if (rs.count() * ncomp > 65536)
+  for (int it = 0; it < items; ++it) {
+    const int c = comps[it / nz], z = it % nz;
+    const T *s = src + c * ncs;
+    T *d = dst + c * ncd;
+    for (int y = 0; y < ny; ++y) {
+      const T *sr = s + bs.index(rs.lo.x, rs.lo.y + y, rs.lo.z + z);
+      T *dr = d + bd.index(rd.lo.x, rd.lo.y + y, rd.lo.z + z);
+      if (nx == 1)
+        *dr = *sr;
+      else
+        std::memcpy(dr, sr, sizeof(T) * static_cast<std::size_t>(nx));
+    }
+  }
+}
+
 }    // namespace
 
 Region HaloExchange::send_region(const Block &b, int d, int side)
@@ -143,7 +167,13 @@ int LocalHaloExchange::neighbour(int b, int d, int side) const
   return p.x + parts_.x * (p.y + parts_.y * p.z);
 }
 
-void LocalHaloExchange::exchange(Field f)
+void LocalHaloExchange::exchange(Field f) { exchange_direct(f, false); }
+
+void LocalHaloExchange::exchange_streamed_pdfs() { exchange_direct(Field::kPdf, true); }
+
+// Same phases and order as pack + unpack through a buffer (so the same values arrive), but each
+// element is copied once, straight from the owner into the neighbour's ghost.
+void LocalHaloExchange::exchange_direct(Field f, bool streamed_only)
 {
   const int nb = static_cast<int>(blocks_.size());
   for (int d = 0; d < 3; ++d)
@@ -151,8 +181,26 @@ void LocalHaloExchange::exchange(Field f)
       for (int side = 0; side < 2; ++side) {
         const int to = neighbour(b, d, side);
         if (to < 0) continue;
-        pack(blocks_[b], f, send_region(blocks_[b], d, side), buf_);
-        unpack(blocks_[to], f, ghost_region(blocks_[to], d, 1 - side), buf_, false);
+        Block &bs = blocks_[b], &bd = blocks_[to];
+        const Block::FieldView vs = bs.view(f), vd = bd.view(f);
+        if (!vs.data || !vd.data) throw Error("lbfs::HaloExchange: field is not allocated");
+        // The receiving ghost lies on side 1 - side of `to`; a pull reads it for the directions
+        // pointing from it into the block: c[d] = +1 for the low ghost, -1 for the high one.
+        int comps[d3q19::kQ], nc = 0;
+        for (int c = 0; c < vs.ncomp; ++c) {
+          if (streamed_only) {
+            const int cd = d == 0 ? d3q19::kCx[c] : d == 1 ? d3q19::kCy[c] : d3q19::kCz[c];
+            if (cd != (side == 1 ? 1 : -1)) continue;
+          }
+          comps[nc++] = c;
+        }
+        const Region rs = send_region(bs, d, side), rd = ghost_region(bd, d, 1 - side);
+        if (vs.elem_size == sizeof(double))
+          copy_region(static_cast<const double *>(vs.data), bs.ncells(), bs, rs,
+                      static_cast<double *>(vd.data), bd.ncells(), bd, rd, comps, nc);
+        else
+          copy_region(static_cast<const std::uint16_t *>(vs.data), bs.ncells(), bs, rs,
+                      static_cast<std::uint16_t *>(vd.data), bd.ncells(), bd, rd, comps, nc);
       }
 }
 

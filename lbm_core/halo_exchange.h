@@ -36,6 +36,11 @@ class HaloExchange {
   virtual void exchange(Field f) = 0;
   // Owning cells += ghost cells, then ghosts are zeroed (for scattered accumulations).
   virtual void reverse_add(Field f) = 0;
+  // Ghost PDFs for the next pull only: afterwards every ghost holds the directions that point
+  // into the block from it (what stream-collide reads); its other directions are unspecified.
+  // For steppers whose hooks cannot read ghost PDFs (LiquidStepper without hooks). Default: the
+  // full exchange(Field::kPdf).
+  virtual void exchange_streamed_pdfs() { exchange(Field::kPdf); }
 
   // Reductions over all processes.
   virtual double sum(double local) = 0;
@@ -75,6 +80,7 @@ class LocalHaloExchange : public HaloExchange {
   using HaloExchange::sum;
   void exchange(Field f) override;
   void reverse_add(Field f) override;
+  void exchange_streamed_pdfs() override;
   double sum(double local) override { return local; }
   void sum(double *, int) override {}
   double max(double local) override { return local; }
@@ -83,9 +89,11 @@ class LocalHaloExchange : public HaloExchange {
 
  private:
   int neighbour(int b, int d, int side) const;    // -1: none (wall face)
+  // Three-phase exchange by direct block-to-block copies (no buffer); streamed_only: PDFs
+  // restricted to the directions pointing into the receiving block.
+  void exchange_direct(Field f, bool streamed_only);
   DomainSpec domain_;
   Int3 parts_;
-  std::vector<unsigned char> buf_;
 };
 
 }    // namespace lbfs

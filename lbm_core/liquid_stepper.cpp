@@ -18,8 +18,12 @@ void LiquidStepper::step()
   // Stream-collide. Reads pdf+ghosts, flags; writes the next grid (then swapped in).
   stats_ = stream_collide_all(fluid_, kp_);
   if (hooks_.after_stream) hooks_.after_stream(fluid_);
-  // Ghost PDFs for the next pull.
-  fluid_.halo().exchange(Field::kPdf);
+  // Ghost PDFs for the next pull. Without hooks nothing but that pull reads ghost PDFs, so only
+  // the directions it streams are exchanged (5 of 19 per face); a hook may read them all.
+  if (hooks_.before_stream || hooks_.after_stream)
+    fluid_.halo().exchange(Field::kPdf);
+  else
+    fluid_.halo().exchange_streamed_pdfs();
   stats_.step = ++step_;
 }
 
