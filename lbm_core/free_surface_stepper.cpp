@@ -1,6 +1,7 @@
 #include "free_surface_stepper.h"
 
 #include <cmath>
+#include <vector>
 
 namespace lbfs {
 
@@ -50,6 +51,36 @@ template <class Fn> void for_interior(Block &b, Fn fn)
     }
 }
 
+// Like for_interior, but skips every row whose 3 x 3 neighbour rows (ghost rows included) carry
+// none of the flag bits in `needed`: the caller guarantees fn changes nothing there. The stages
+// that look for a rare neighbour bit (kToLiquid, kToGas) then touch only the rows near the
+// surface instead of every cell of the block; results are identical.
+template <class Fn> void for_interior_near(Block &b, std::uint16_t needed, Fn fn)
+{
+  const Int3 e = b.extent();
+  const int ry = e.y + 2, rz = e.z + 2;
+  static thread_local std::vector<unsigned char> row_buf;
+  row_buf.resize(static_cast<std::size_t>(ry) * rz);
+  unsigned char *row = row_buf.data();
+#pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
+  for (int r = 0; r < ry * rz; ++r) {
+    const std::uint16_t *fl = b.flags.data() + b.index(-1, r % ry - 1, r / ry - 1);
+    std::uint16_t acc = 0;
+    for (int x = 0; x < e.x + 2; ++x) acc |= fl[x];
+    row[r] = (acc & needed) != 0;
+  }
+#pragma omp parallel for collapse(2) schedule(static) if (b.ncells() > kOmpMinCells)
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y) {
+      bool any = false;
+      for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy) any = any || row[static_cast<std::size_t>(y + dy) + ry * static_cast<std::size_t>(z + dz)];
+      if (!any) continue;
+      const std::size_t base = b.index(0, y, z);
+      for (int x = 0; x < e.x; ++x) fn(base + x);
+    }
+}
+
 }    // namespace
 
 void FreeSurfaceOptions::validate() const
@@ -92,7 +123,8 @@ void FreeSurfaceStepper::mark_conversions(Block &b)
 // and gas cells next to a filling cell become new interface cells.
 void FreeSurfaceStepper::resolve_conflicts(Block &b)
 {
-  for_interior(b, [&](std::size_t c) {
+  // Only cells with a filling neighbour change: rows far from every kToLiquid cell are skipped.
+  for_interior_near(b, state::kToLiquid, [&](std::size_t c) {
     std::uint16_t fl = b.flags[c];
     const std::uint8_t t = fl & 0xFF;
     if (!((t == kInterface && (fl & state::kToGas)) || t == kGas)) return;
@@ -114,7 +146,8 @@ void FreeSurfaceStepper::close_layer(Block &b)
 {
   const std::size_t n = b.ncells();
   double *f = b.pdf();
-  for_interior(b, [&](std::size_t c) {
+  // Changes only liquid cells next to an emptying cell and kNewFromGas cells themselves.
+  for_interior_near(b, static_cast<std::uint16_t>(state::kToGas | state::kNewFromGas), [&](std::size_t c) {
     const std::uint16_t fl = b.flags[c];
     const std::uint8_t t = fl & 0xFF;
     if (t == kLiquid) {
