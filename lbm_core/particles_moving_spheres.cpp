@@ -278,7 +278,9 @@ void MovingSpheres::compute_loads(Fluid &fluid)
     const Int3 o = b.offset();
     const long long ncell = static_cast<long long>(s.cells.size());
     s.partial.resize(s.cells.size());
-#pragma omp parallel for schedule(static)
+    // Threads only pay off for many solid cells (one a = 10 impactor has ~4000: ~1 ms serial,
+    // and a contended 2-thread barrier cost more than that in benchmark (c)).
+#pragma omp parallel for schedule(static) if (ncell >= 32768)
     for (long long j = 0; j < ncell; ++j) {
       const std::size_t sc = s.cells[static_cast<std::size_t>(j)];
       CellLoad &cl = s.partial[static_cast<std::size_t>(j)];
