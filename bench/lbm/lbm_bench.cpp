@@ -3,6 +3,8 @@
 //  (FreeSurfaceStepper); prints MLUPS / (bandwidth / 304 B), the fraction of the memory bound.
 // Usage: lbm_bench [--n 128] [--steps 40] [--tank 128x64x64] [--tank-steps 40]
 
+#include "bench_common.h"
+
 #include "lbm_core/free_surface_stepper.h"
 #include "lbm_core/liquid_stepper.h"
 
@@ -20,38 +22,12 @@
 #include <vector>
 
 using namespace lbfs;
-using Clock = std::chrono::steady_clock;
+using lbfs_bench::Clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0)
-{
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// STREAM triad a = b + s c over arrays far larger than the caches; best of several repeats.
-// Counts 24 B per element (STREAM's convention: no write-allocate traffic).
-double stream_triad_gbs(std::size_t n)
-{
-  std::vector<double> a(n), b(n), c(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    a[i] = 0.0;
-    b[i] = 1.0;
-    c[i] = 2.0;
-  }
-  double best = 1e30;
-  for (int r = 0; r < 10; ++r) {
-    const auto t0 = Clock::now();
-    double *pa = a.data();
-    const double *pb = b.data(), *pc = c.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + 3.0 * pc[i];
-    best = std::min(best, seconds_since(t0));
-  }
-  if (a[n / 2] != 7.0) std::printf("stream check failed\n");
-  return 24.0 * static_cast<double>(n) / best / 1e9;
-}
+using lbfs_bench::seconds_since;
+using lbfs_bench::stream_triad_gbs;
 
 DomainSpec make_box(Int3 size, FaceType f)
 {

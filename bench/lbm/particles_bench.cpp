@@ -8,6 +8,8 @@
 //                        [--impactor-radius 10] [--impactor-speed 0.03] [--steps 20]
 //                        [--threads 1,2]
 
+#include "bench_common.h"
+
 #include "lbm_core/free_surface_stepper.h"
 #include "lbm_core/particles_direct_forcing.h"
 #include "lbm_core/particles_moving_spheres.h"
@@ -27,37 +29,12 @@
 #include <vector>
 
 using namespace lbfs;
-using Clock = std::chrono::steady_clock;
+using lbfs_bench::Clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0)
-{
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// STREAM triad a = b + s c (same method as lbm_bench: best of 10, 24 B per element).
-double stream_triad_gbs(std::size_t n)
-{
-  std::vector<double> a(n), b(n), c(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    a[i] = 0.0;
-    b[i] = 1.0;
-    c[i] = 2.0;
-  }
-  double best = 1e30;
-  for (int r = 0; r < 10; ++r) {
-    const auto t0 = Clock::now();
-    double *pa = a.data();
-    const double *pb = b.data(), *pc = c.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + 3.0 * pc[i];
-    best = std::min(best, seconds_since(t0));
-  }
-  if (a[n / 2] != 7.0) std::printf("stream check failed\n");
-  return 24.0 * static_cast<double>(n) / best / 1e9;
-}
+using lbfs_bench::seconds_since;
+using lbfs_bench::stream_triad_gbs;
 
 double cpu_seconds()
 {
