@@ -37,6 +37,25 @@ using namespace FixConst;
 
 namespace {
 
+// Every rank's values, concatenated in rank order, on every rank.
+std::vector<double> allgather_doubles(const std::vector<double> &mine, MPI_Comm comm)
+{
+  int nprocs = 1;
+  MPI_Comm_size(comm, &nprocs);
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(nprocs), displs(nprocs);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  int total = 0;
+  for (int p = 0; p < nprocs; ++p) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 comm);
+  return all;
+}
+
 constexpr int kFacePeriodic = 0, kFaceNoSlip = 1, kFaceFreeSlip = 2;
 const char *const kFaceNames[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 const char *const kFaceTypeNames[3] = {"periodic", "noslip", "freeslip"};
@@ -787,17 +806,7 @@ void FixLBFSFreeSurface::advance_fluid()
     std::vector<double> mine;
     for (std::size_t p = 0; p < ndf; ++p)
       if (outside_flag[p]) mine.push_back(static_cast<double>(atom->tag[m.df_index[p]]));
-    const int n = static_cast<int>(mine.size());
-    std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-    int total = 0;
-    for (int p = 0; p < comm->nprocs; ++p) {
-      displs[p] = total;
-      total += counts[p];
-    }
-    std::vector<double> all(total);
-    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                   world);
+    std::vector<double> all = allgather_doubles(mine, world);
     std::sort(all.begin(), all.end());
     out_all = std::unique(all.begin(), all.end()) - all.begin();
     if (out_all > 0 && !outside_warned_ && comm->me == 0)
@@ -863,20 +872,10 @@ void FixLBFSFreeSurface::gather_bodies()
         mine.insert(mine.end(), s.omega, s.omega + 3);
         mine.push_back(s.radius);
       }
-    const int n = static_cast<int>(mine.size());
-    std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-    int total = 0;
-    for (int p = 0; p < comm->nprocs; ++p) {
-      displs[p] = total;
-      total += counts[p];
-    }
-    std::vector<double> all(total);
-    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                   world);
+    std::vector<double> all = allgather_doubles(mine, world);
     std::map<tagint, lbfs::SphereState> bytag;
-    for (int r = 0; r < total / kRec; ++r) {
-      const double *q = &all[static_cast<std::size_t>(r) * kRec];
+    for (std::size_t r = 0; r < all.size() / kRec; ++r) {
+      const double *q = &all[r * kRec];
       lbfs::SphereState s;
       for (int k = 0; k < 3; ++k) {
         s.x[k] = q[1 + k];
