@@ -72,6 +72,7 @@ void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingSt
   std::vector<Block> &blocks = fluid.blocks();
   const FluidParams &fp = fluid.params();
   const double g[3] = {fp.rho0 * fp.gravity[0], fp.rho0 * fp.gravity[1], fp.rho0 * fp.gravity[2]};
+  const double rho_gas = fp.rho_gas;
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
   const double r2 = p.radius * p.radius;
@@ -118,14 +119,42 @@ void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingSt
             const int len = std::min(kChunk, xb - x0 + 1);
             const std::size_t c0 = b.index(x0, y, z);
             // Pre-collision moments of the coming step: pull the post-collision PDFs as
-            // stream_collide will (links from solids and gas approximated by bounce-back).
+            // stream_collide will: links from gas reconstructed exactly as the kernel does
+            // (f_i^eq + f_ib^eq at rho_G and the cell's post-collision velocity, minus the
+            // outgoing PDF), links from solids approximated by bounce-back. A bounce-back
+            // guess for the gas links of an interface node mispredicts u_f, so the forcing is
+            // not dead-beat there and a node at a trapped gas pocket grew unstable.
             double rho[kChunk], jx[kChunk], jy[kChunk], jz[kChunk];
             for (int q = 0; q < len; ++q) {
               const std::size_t c = c0 + q;
               double sr = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+              bool have_old = false;
+              double uo[3] = {0.0, 0.0, 0.0};
               for (int i = 0; i < kQ; ++i) {
                 const std::size_t src = c - b.neighbour_offset(i);
-                const double v = is_fluid(b.type(src)) ? a[i * n + src] : a[opposite(i) * n + c];
+                const std::uint8_t ts = b.type(src);
+                const int io = opposite(i);
+                double v;
+                if (is_fluid(ts)) {
+                  v = a[i * n + src];
+                } else if (ts == kGas) {
+                  if (!have_old) {    // same operands and order as the kernel's old_state()
+                    double r0 = 0.0, j0[3] = {0.0, 0.0, 0.0};
+                    for (int m = 0; m < kQ; ++m) {
+                      const double fm = a[m * n + c];
+                      r0 += fm;
+                      j0[0] += kCx[m] * fm;
+                      j0[1] += kCy[m] * fm;
+                      j0[2] += kCz[m] * fm;
+                    }
+                    for (int d = 0; d < 3; ++d) uo[d] = r0 > 0.0 ? j0[d] / r0 : 0.0;
+                    have_old = true;
+                  }
+                  v = feq(i, rho_gas, uo[0], uo[1], uo[2]) + feq(io, rho_gas, uo[0], uo[1], uo[2]) -
+                      a[io * n + c];
+                } else {
+                  v = a[io * n + c];
+                }
                 sr += v;
                 sx += kCx[i] * v;
                 sy += kCy[i] * v;

@@ -223,9 +223,12 @@ TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
   EXPECT_EQ(df.stats().nodes_interface, 9);
   EXPECT_EQ(df.stats().nodes_skipped, 5);
   // Fluid moves at u = 0.01 in x, particle at rest: F_x = sum w rho u_f. Liquid nodes see u_f = u.
-  // Interface nodes pull their two x-links from the gas above by bounce-back, which changes
-  // j_x by 2 * (-6 w u) = -u/3 (rho unchanged): u_f = 2u/3. F_x = 5 u + 9 * (1/2) * (2/3) u.
-  EXPECT_NEAR(df.loads()[0].force[0], (5.0 + 3.0) * 0.01, 1e-12);
+  // Interface nodes pull their links from the gas above as the kernel reconstructs them,
+  // f_i = f_i^eq(rho_G, u) + f_ib^eq(rho_G, u) - f_ib; with rho = rho_G and f = f^eq(u) that is
+  // f_i^eq(u) exactly, so u_f = u too: F_x = 5 u + 9 * (1/2) * u. (The former bounce-back guess
+  // gave u_f = 2u/3 there, i.e. (5 + 3) u: a u_f the collision never sees, so the forcing was not
+  // dead-beat at interface nodes and a node at a gas pocket grew unstable, examples/impact mu=0.)
+  EXPECT_NEAR(df.loads()[0].force[0], (5.0 + 4.5) * 0.01, 1e-12);
   EXPECT_NEAR(df.loads()[1].force[0], 19 * 0.01, 1e-12);
 }
 
