@@ -90,10 +90,7 @@ void MpiCartHaloExchange::exchange(Field f)
       const Block::FieldView v = b.view(f);
       pack(b, f, rs, send_);
       recv_.resize(rg.count() * v.ncomp * v.elem_size);
-      check(MPI_Sendrecv(send_.data(), to == MPI_PROC_NULL ? 0 : count_of(send_.size()), MPI_BYTE, to, 100 + 2 * d + side,
-                         recv_.data(), from == MPI_PROC_NULL ? 0 : count_of(recv_.size()), MPI_BYTE, from,
-                         100 + 2 * d + side, comm_, MPI_STATUS_IGNORE),
-            "MPI_Sendrecv");
+      sendrecv(to, from, 100 + 2 * d + side);
       if (from != MPI_PROC_NULL) unpack(b, f, rg, recv_, false);
     }
 }
@@ -109,12 +106,18 @@ void MpiCartHaloExchange::reverse_add(Field f)
       pack(b, f, rg, send_);
       zero(b, f, rg);
       recv_.resize(rs.count() * v.ncomp * v.elem_size);
-      check(MPI_Sendrecv(send_.data(), to == MPI_PROC_NULL ? 0 : count_of(send_.size()), MPI_BYTE, to, 200 + 2 * d + side,
-                         recv_.data(), from == MPI_PROC_NULL ? 0 : count_of(recv_.size()), MPI_BYTE, from,
-                         200 + 2 * d + side, comm_, MPI_STATUS_IGNORE),
-            "MPI_Sendrecv");
+      sendrecv(to, from, 200 + 2 * d + side);
       if (from != MPI_PROC_NULL) unpack(b, f, rs, recv_, true);
     }
+}
+
+// send_ to `to`, recv_ (already sized) from `from`; MPI_PROC_NULL sides move nothing.
+void MpiCartHaloExchange::sendrecv(int to, int from, int tag)
+{
+  check(MPI_Sendrecv(send_.data(), to == MPI_PROC_NULL ? 0 : count_of(send_.size()), MPI_BYTE, to,
+                     tag, recv_.data(), from == MPI_PROC_NULL ? 0 : count_of(recv_.size()),
+                     MPI_BYTE, from, tag, comm_, MPI_STATUS_IGNORE),
+        "MPI_Sendrecv");
 }
 
 double MpiCartHaloExchange::sum(double local)

@@ -31,6 +31,7 @@ class MpiCartHaloExchange : public HaloExchange {
   int rank() const override { return rank_; }
 
  private:
+  void sendrecv(int to, int from, int tag);
   void init(const DomainSpec &domain, const std::array<std::vector<int>, 3> &cuts);
   MPI_Comm comm_;
   int rank_ = 0;
