@@ -26,8 +26,8 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest -LE long -j $(JOBS) --output-on-failure
 
-# Slow validation runs only, then everything.
-test-long: build
+# Slow validation runs only (they include the stock-LAMMPS check, hence `stock`), then everything.
+test-long: build stock
 	cd $(BUILD) && ctest -L long --output-on-failure
 test-all: build stock
 	cd $(BUILD) && ctest --output-on-failure
