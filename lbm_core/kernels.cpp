@@ -101,11 +101,17 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
   // vector goes through the same code with padded lanes, so every fast cell is computed by
   // identical instructions whatever the block's extent: results do not depend on the split.
-  // Rows start 64-byte aligned (Block pads them) unless a wall moved the span start to x = 1.
-  const bool aligned = (reinterpret_cast<std::uintptr_t>(dst[0]) % sizeof(V)) == 0;
+  // Rows start 64-byte aligned (Block pads them); a span starting later is aligned by its head.
+  // A span that does not start on a vector boundary (a wall or an interface cell before it)
+  // first runs a partial vector up to the boundary: the rest of the row then stores full,
+  // aligned lines with streaming stores instead of unaligned stores that split every line.
+  // Lanes are independent, so the split does not change any cell's result.
+  const std::size_t mis = (reinterpret_cast<std::uintptr_t>(dst[0]) / sizeof(double)) % kW8;
+  const int head = mis ? std::min<int>(nx, static_cast<int>(kW8 - mis)) : 0;
+  const bool aligned = (reinterpret_cast<std::uintptr_t>(dst[0] + head) % sizeof(V)) == 0;
   V vm = V{} + 0.0, vum = V{} + 0.0;
-  for (int x0 = 0; x0 < nx; x0 += kW8) {
-    const int len = std::min(kW8, nx - x0);
+  for (int x0 = 0; x0 < nx;) {
+    const int len = x0 == 0 && head ? head : std::min(kW8, nx - x0);
     V f[kQ];
     if (len == kW8) {
 #pragma GCC unroll 19
@@ -156,6 +162,7 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
         um = std::max(um, u2[l]);
       }
     }
+    x0 += len;
   }
   for (int l = 0; l < kW8; ++l) {
     m += vm[l];
