@@ -212,6 +212,120 @@ struct DirTable {
 };
 const DirTable kDirs;
 
+// Momentum to a box wall: each component goes to the face of its axis if the source lies
+// beyond that face, else to the first face the source lies beyond (edges are split by axis).
+inline void add_face(double *face_force, int mask_out, const int gs[3], const double mom[3])
+{
+  int first = -1;
+  for (int d = 0; d < 3; ++d)
+    if (mask_out & (1 << d)) {
+      first = d;
+      break;
+    }
+  for (int d = 0; d < 3; ++d) {
+    const int ax = (mask_out & (1 << d)) ? d : first;
+    const int side = gs[ax] < 0 ? 0 : 1;
+    face_force[3 * (2 * ax + side) + d] += mom[d];
+  }
+}
+
+// Axes (bit d) along which global cell gs lies beyond a wall face. Beyond a periodic face the
+// ghost is an image of an inner cell, so only wall axes count.
+inline int outside_axes(const DomainSpec &dom, const int gs[3])
+{
+  int outside = 0;
+  for (int d = 0; d < 3; ++d)
+    if (!dom.periodic(d) && (gs[d] < 0 || gs[d] >= dom.size[d])) outside |= 1 << d;
+  return outside;
+}
+
+inline bool is_box_wall_type(std::uint8_t t) { return t == kNoSlipWall || t == kFreeSlipWall; }
+
+// A link into fluid cell c (local lx, ly, lz) in direction i from a static box-wall cell of type
+// ts beyond the faces in `outside` (global coordinates gs): the population that enters c and the
+// gauge momentum the link gives the wall. general_cell and prefill_box_walls both use it, so a
+// cell gets the same value whichever path it takes.
+struct WallLink {
+  double f = 0.0;
+  double mom[3] = {0, 0, 0};
+  bool mirrored = false;    // free slip: f came from fluid cell `mirror` through the mirror
+  std::size_t mirror = 0;
+};
+inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, int lx, int ly, int lz,
+                              int i, std::uint8_t ts, int outside, const int gs[3],
+                              const KernelParams &p)
+{
+  const std::size_t n = b.ncells();
+  const double out_pop = a[opposite(i) * n + c];    // leaves c towards the wall
+  const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
+  WallLink w;
+  if (ts == kFreeSlipWall) {
+    // Specular reflection: mirror the free-slip axes back onto our own plane.
+    const DomainSpec &dom = b.domain();
+    int mask = 0;
+    for (int d = 0; d < 3; ++d)
+      if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip)
+        mask |= 1 << d;
+    const int im = kDirs.flip[mask][i];
+    const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i], mz = (mask & 4) ? 0 : -kCz[i];
+    const std::size_t sm = b.index(lx + mx, ly + my, lz + mz);
+    if (is_fluid(b.type(sm))) {
+      w.f = a[im * n + sm];
+      w.mirrored = true;
+      w.mirror = sm;
+      const double g = w.f - kW[i] * p.rho_gas;
+      w.mom[0] = g * (kCx[im] - cin[0]);
+      w.mom[1] = g * (kCy[im] - cin[1]);
+      w.mom[2] = g * (kCz[im] - cin[2]);
+      return w;
+    }
+    // Mirror source not fluid (corner with a no-slip face): fall back to bounce-back.
+  }
+  w.f = out_pop;
+  // Gauge momentum given to the wall: out (towards it) minus in (back), ambient removed.
+  const double g = -(out_pop + w.f) + 2.0 * kW[i] * p.rho_gas;
+  for (int d = 0; d < 3; ++d) w.mom[d] = g * cin[d];
+  return w;
+}
+
+// Writes into every box-wall ghost cell s, for each direction i whose receiver s + c_i is an
+// interior fluid cell, the population that receiver pulls from s (bounce-back or free-slip
+// mirror), and adds the link's momentum to the face forces. A wall cell's slot i is read only by
+// s + c_i, so after this the fast SIMD path treats liquid next to a wall like bulk liquid.
+// Reads: pdf (interior and fluid ghosts), flags. Writes: pdf slots of wall ghosts.
+void prefill_box_walls(Block &b, double *a, const KernelParams &p, double face_force[18])
+{
+  const Int3 e = b.extent(), off = b.offset();
+  const DomainSpec &dom = b.domain();
+  const std::size_t n = b.ncells();
+  auto visit = [&](int x, int y, int z) {
+    const std::size_t s = b.index(x, y, z);
+    const std::uint8_t ts = b.type(s);
+    if (!is_box_wall_type(ts)) return;
+    const int gw[3] = {off.x + x, off.y + y, off.z + z};
+    const int outside = outside_axes(dom, gw);
+    if (!outside) return;
+    for (int i = 1; i < kQ; ++i) {
+      const int lx = x + kCx[i], ly = y + kCy[i], lz = z + kCz[i];
+      if (!b.is_interior(lx, ly, lz)) continue;
+      const std::size_t c = b.index(lx, ly, lz);
+      if (!is_fluid(b.type(c))) continue;
+      const WallLink w = box_wall_link(b, a, c, lx, ly, lz, i, ts, outside, gw, p);
+      a[i * n + s] = w.f;
+      add_face(face_force, outside, gw, w.mom);
+    }
+  };
+  for (int z = -1; z <= e.z; ++z)
+    for (int y = -1; y <= e.y; ++y) {
+      if (y >= 0 && y < e.y && z >= 0 && z < e.z) {
+        visit(-1, y, z);
+        visit(e.x, y, z);
+        continue;
+      }
+      for (int x = -1; x <= e.x; ++x) visit(x, y, z);
+    }
+}
+
 // General cell: any mix of neighbour kinds.
 void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx, int ly, int lz,
                   const KernelParams &p, KernelStats &st)
@@ -239,22 +353,6 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     for (int d = 0; d < 3; ++d) uo[d] = r > 0.0 ? j[d] / r : 0.0;
     have_old = true;
   };
-  auto add_face = [&](int mask_out, const int gs[3], const double mom[3]) {
-    // Momentum to a box wall: each component goes to the face of its axis if the source lies
-    // beyond that face, else to the first face the source lies beyond (edges are split by axis).
-    int first = -1;
-    for (int d = 0; d < 3; ++d)
-      if (mask_out & (1 << d)) {
-        first = d;
-        break;
-      }
-    for (int d = 0; d < 3; ++d) {
-      const int ax = (mask_out & (1 << d)) ? d : first;
-      const int side = gs[ax] < 0 ? 0 : 1;
-      st.face_force[3 * (2 * ax + side) + d] += mom[d];
-    }
-  };
-
   const int cls = iface ? fs_class(fl) : 0;
   const double phi = b.fill[c];
   double f[kQ];
@@ -288,42 +386,24 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     }
     // Solid neighbour: global coordinates of the source tell box walls from inner solids.
     const int gs[3] = {off.x + lx - kCx[i], off.y + ly - kCy[i], off.z + lz - kCz[i]};
-    // Only wall axes count: beyond a periodic face the ghost is an image of an inner cell.
-    int outside = 0;
-    for (int d = 0; d < 3; ++d)
-      if (!dom.periodic(d) && (gs[d] < 0 || gs[d] >= dom.size[d])) outside |= 1 << d;
+    const int outside = outside_axes(dom, gs);
     const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
-    if (ts == kFreeSlipWall && outside) {
-      // Specular reflection: mirror the free-slip axes back onto our own plane.
-      int mask = 0;
-      for (int d = 0; d < 3; ++d)
-        if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip)
-          mask |= 1 << d;
-      const int im = kDirs.flip[mask][i];
-      const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i],
-                mz = (mask & 4) ? 0 : -kCz[i];
-      const std::size_t sm = b.index(lx + mx, ly + my, lz + mz);
-      const std::uint8_t tm = b.type(sm);
-      if (tm == kLiquid || tm == kInterface) {
-        f[i] = a[im * n + sm];
-        // Through the mirror this is a fluid link between x and sm: track its mass like one
-        // (sm does the same with the roles swapped, so the pair stays antisymmetric).
-        if (iface) {
-          if (tm == kLiquid)
-            dm += f[i] - out_pop;
-          else {
-            const double alpha = 0.5 * (phi + b.fill[sm]);
-            dm += alpha * (p.thurey_exchange ? exchange_ii(cls, fs_class(b.flags[sm]), f[i], out_pop)
-                                             : f[i] - out_pop);
-          }
+    if (outside && is_box_wall_type(ts)) {
+      // The link's face force is counted by prefill_box_walls (same value, same function).
+      const WallLink w = box_wall_link(b, a, c, lx, ly, lz, i, ts, outside, gs, p);
+      f[i] = w.f;
+      // Through the mirror this is a fluid link between c and the mirror cell: track its mass
+      // like one (that cell does the same with the roles swapped, so the pair stays antisymmetric).
+      if (iface && w.mirrored) {
+        const std::uint16_t fm = b.flags[w.mirror];
+        if ((fm & 0xFF) == kLiquid)
+          dm += f[i] - out_pop;
+        else {
+          const double alpha = 0.5 * (phi + b.fill[w.mirror]);
+          dm += alpha * (p.thurey_exchange ? exchange_ii(cls, fs_class(fm), f[i], out_pop) : f[i] - out_pop);
         }
-        const double g = f[i] - kW[i] * p.rho_gas;
-        const double mom[3] = {g * (kCx[im] - cin[0]), g * (kCy[im] - cin[1]),
-                               g * (kCz[im] - cin[2])};
-        add_face(outside, gs, mom);
-        continue;
       }
-      // Mirror source not fluid (corner with a no-slip face): fall back to bounce-back.
+      continue;
     }
     f[i] = out_pop;
     double uw_dot = 0.0;
@@ -337,7 +417,7 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     const double g = -(out_pop + f[i]) + 2.0 * kW[i] * p.rho_gas;
     const double mom[3] = {g * cin[0], g * cin[1], g * cin[2]};
     if (outside) {
-      add_face(outside, gs, mom);
+      add_face(st.face_force.data(), outside, gs, mom);
     } else if (is_moving_solid(ts) && !b.solid_force.empty()) {
       for (int d = 0; d < 3; ++d) {
 #pragma omp atomic
@@ -385,8 +465,19 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
 {
   const Int3 e = b.extent();
   const Int3 se = b.stride_extent();
-  const double *a = b.pdf();
+  double *pa = b.pdf();
+  const double *a = pa;
   double *out = b.pdf_next();
+  double wall_ff[18] = {};
+  prefill_box_walls(b, pa, p, wall_ff);
+  const Int3 off = b.offset();
+  const DomainSpec &dom = b.domain();
+  // A box-wall ghost now holds what its neighbours pull from it: it counts as plain liquid.
+  auto prefilled_wall = [&](std::uint16_t fl, int x, int y, int z) {
+    if (!is_box_wall_type(static_cast<std::uint8_t>(fl & 0xFF))) return false;
+    const int g[3] = {off.x + x, off.y + y, off.z + z};
+    return outside_axes(dom, g) != 0;
+  };
   // liq: 1 per plain-liquid cell, rows of e.x + 2 bytes (x = -1 .. e.x), ghost rows included.
   // row_liquid: 1 if a whole row (ghost ends included) is plain liquid. A cell takes the fast
   // path when its 3 x 3 x 3 neighbourhood is plain liquid, so an interface or a wall only
@@ -398,11 +489,14 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
 #pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
-    const std::uint16_t *fl = b.flags.data() + b.index(-1, r % se.y - 1, r / se.y - 1);
+    const int y = r % se.y - 1, z = r / se.y - 1;
+    const std::uint16_t *fl = b.flags.data() + b.index(-1, y, z);
     unsigned char *L = liq + rl * r;
+    const bool ghost_row = y < 0 || z < 0 || y >= e.y || z >= e.z;
     unsigned char all = 1;
     for (std::size_t x = 0; x < rl; ++x) {
       L[x] = fl[x] == kLiquid;
+      if (!L[x] && (ghost_row || x == 0 || x + 1 == rl)) L[x] = prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z);
       all &= L[x];
     }
     row_liquid[r] = all;
@@ -469,7 +563,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   total.interface_mass = im;
   total.umax2 = um;
   total.n_interface = nif;
-  for (int k = 0; k < 18; ++k) total.face_force[k] = ff[k];
+  for (int k = 0; k < 18; ++k) total.face_force[k] = ff[k] + wall_ff[k];
   for (int k = 0; k < 3; ++k) total.obstacle_force[k] = of[k];
   total.non_finite = bad || !std::isfinite(lm) || !std::isfinite(im);
   return total;
