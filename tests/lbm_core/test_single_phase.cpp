@@ -147,6 +147,46 @@ TEST(FreeSlip, ChannelAcceleratesWithoutDrag)
   EXPECT_NEAR(stepper.stats().wall_force[kZm][0], 0.0, 1e-13);
 }
 
+TEST(ClosedBox, MomentumLostEqualsWallForces)
+{
+  // Global momentum balance in a closed box without body force: whatever the fluid loses per
+  // step is the momentum-exchange force on the faces (the gauge part cancels over a box full of
+  // liquid, by symmetry). No-slip and free-slip faces, edges and corners all carry links, and
+  // every cell next to a face runs the kernel's fast path on prefilled wall ghosts.
+  FluidParams p;
+  p.tau = 0.7;
+  auto fluid = Fluid::make_local(box(19, 9, 8, FaceType::kNoSlip, FaceType::kFreeSlip, FaceType::kNoSlip), p);
+  fluid->initialize([](Int3 c) {
+    CellInit ci;
+    ci.rho = 1.0 + 0.01 * std::sin(0.7 * c.x + 0.3 * c.y);
+    ci.u = {0.02 * std::sin(0.5 * c.y + 0.2 * c.z), 0.015 * std::cos(0.4 * c.x), 0.01 * std::sin(0.3 * c.x + 0.9 * c.z)};
+    return ci;
+  });
+  auto momentum = [&]() {
+    Vec3 m{0.0, 0.0, 0.0};
+    fluid->for_each_cell([&](Int3, const CellSample &s) {
+      for (int d = 0; d < 3; ++d) m[d] += s.rho * s.u[d];
+    });
+    return m;
+  };
+  LiquidStepper stepper(*fluid);
+  double worst = 0.0, scale = 0.0;
+  for (int s = 0; s < 5; ++s) {
+    const Vec3 before = momentum();
+    stepper.step();
+    const Vec3 after = momentum();
+    for (int d = 0; d < 3; ++d) {
+      double on_walls = 0.0;
+      for (int f = 0; f < 6; ++f) on_walls += stepper.stats().wall_force[f][d];
+      worst = std::max(worst, std::abs(before[d] - after[d] - on_walls));
+      scale = std::max(scale, std::abs(on_walls));
+    }
+  }
+  std::printf("[ measured ] closed box: |dP + F_walls| <= %.2e (largest wall force %.2e)\n", worst, scale);
+  EXPECT_GT(scale, 1e-3);       // the walls do take momentum
+  EXPECT_LT(worst, 1e-13);      // round-off of sums over 1368 cells of O(1e-2) terms
+}
+
 TEST(Obstacles, ChannelOfObstacleCellsMatchesWallFaces)
 {
   // The same Poiseuille channel built from kObstacle layers inside a box periodic everywhere:
