@@ -14,7 +14,7 @@ endif()
 
 option(LBFS_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 set(LBFS_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. 'address,undefined' (empty: none)")
-option(LBFS_NATIVE "Compile lbm_core with -march=native" ON)
+option(LBFS_NATIVE "Compile lbm_core and the pair style loop with -march=native" ON)
 option(LBFS_BUILD_TESTS "Build the tests" ON)
 option(LBFS_BUILD_BENCH "Build the benchmarks" ON)
 set(LAMMPS_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/.cache/lammps-src/src" CACHE PATH

@@ -662,6 +662,7 @@ double PairLBFSGranularSuspension::init_one(int i, int j)
   }
   model(j, i) = model(i, j);
   consts[i * ntp1 + j] = consts[j * ntp1 + i] = sus::pair_constants(model(i, j), mu_f);
+  block_class_valid = 0;
   geom[i * ntp1 + j] = geom[j * ntp1 + i] = sus::PairGeometry();    // radii -1: not cached
 
   double radi = maxrad[i], radj = maxrad[j];
@@ -681,6 +682,21 @@ void PairLBFSGranularSuspension::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (list->inum == 0) return;
+  if (beyond_contact) {
+    if (!block_class_valid) build_block_classes();
+    if (force->newton_pair) {
+      if (evflag)
+        eval_blocked<1, 1>();
+      else
+        eval_blocked<1, 0>();
+    } else {
+      if (evflag)
+        eval_blocked<0, 1>();
+      else
+        eval_blocked<0, 0>();
+    }
+    return;
+  }
   if (force->newton_pair) {
     if (evflag)
       eval<1, 1>();
@@ -789,6 +805,183 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval()
     torque[3 * i] += ti.x;
     torque[3 * i + 1] += ti.y;
     torque[3 * i + 2] += ti.z;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   type pairs whose constants evaluate_block reads are equal share a class (the lowest index
+   among them), so that their pairs can share a block
+------------------------------------------------------------------------- */
+
+void PairLBFSGranularSuspension::build_block_classes()
+{
+  const int n = ntp1 * ntp1;
+  block_class.assign(n, 0);
+  for (int k = 0; k < n; k++) {
+    block_class[k] = k;
+    for (int l = 0; l < k; l++)
+      if (sus::same_block_constants(consts[k], consts[l])) {
+        block_class[k] = block_class[l];
+        break;
+      }
+  }
+  block_class_valid = 1;
+}
+
+/* ----------------------------------------------------------------------
+   the pair loop when a model acts beyond contact (lubrication, repulsion): most listed pairs
+   then interact, and the per-pair chain distance -> log -> resistances -> forces is latency
+   bound in a scalar loop. So the pairs within reach are gathered into blocks (structure of
+   arrays, across atoms i), the beyond-contact forces of a whole block are computed by the
+   vectorised sus::evaluate_block, and a scalar pass adds the contact part of the touching
+   pairs (sus::contact_forces, as in evaluate_pair), resets the history of the others and
+   scatters the forces in list order (the same order of additions as eval()).
+------------------------------------------------------------------------- */
+
+template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blocked()
+{
+  const bool update_history = !update->setupflag;
+
+  const double *const x = atom->x[0];
+  const double *const v = atom->v[0];
+  const double *const omega = atom->omega[0];
+  double *const f = atom->f[0];
+  double *const torque = atom->torque[0];
+  const double *const radius = atom->radius;
+  const double *const rmass = atom->rmass;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nh = size_history;
+
+  const int inum = list->inum;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int **const firstneigh = list->firstneigh;
+  int **const firsttouch = fix_history->firstflag;
+  double **const firsthistory = fix_history->firstvalue;
+
+  if (!block) block.reset(new sus::PairBlock);
+  sus::PairBlock &b = *block;
+  constexpr int B = sus::PairBlock::kSize;
+  // per block entry: the atoms, the type pair, where its touch flag and history live
+  int bi[B], bj[B], bcls[B];
+  int *btouch[B];
+  double *bhist[B];
+  int nb = 0, cls_of_block = -1;
+
+  // running sums on the current atom i (flushed when i changes, as eval() does at list end)
+  int cur_i = -1;
+  sus::Vec3 fi, ti;
+
+  auto flush = [&]() {
+    if (nb == 0) return;
+    sus::evaluate_block<sus::VecMath>(consts[cls_of_block], b, nb);
+    for (int p = 0; p < nb; p++) {
+      const int i = bi[p], j = bj[p];
+      if (i != cur_i) {
+        if (cur_i >= 0) {
+          f[3 * cur_i] += fi.x;
+          f[3 * cur_i + 1] += fi.y;
+          f[3 * cur_i + 2] += fi.z;
+          torque[3 * cur_i] += ti.x;
+          torque[3 * cur_i + 1] += ti.y;
+          torque[3 * cur_i + 2] += ti.z;
+        }
+        cur_i = i;
+        fi = sus::Vec3{};
+        ti = sus::Vec3{};
+      }
+      const sus::PairConstants &c = consts[bcls[p]];
+      // the effective mass only enters the restitution dashpot of a touching pair
+      const double meff = (b.h[p] < 0.0 && c.normal.damping == sus::DampingModel::Restitution)
+          ? rmass[i] * rmass[j] / (rmass[i] + rmass[j])
+          : 0.0;
+      const sus::PairOutput o =
+          sus::complete_block_pair(c, b, p, meff, bhist[p], dt, update_history);
+      *btouch[p] = o.touching ? 1 : 0;
+      fi = fi + o.f1;
+      ti = ti + o.t1;
+      if (NEWTON_PAIR || j < nlocal) {
+        f[3 * j] -= o.f1.x;
+        f[3 * j + 1] -= o.f1.y;
+        f[3 * j + 2] -= o.f1.z;
+        torque[3 * j] += o.t2.x;
+        torque[3 * j + 1] += o.t2.y;
+        torque[3 * j + 2] += o.t2.z;
+      }
+      if (EVFLAG)
+        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z, b.dx[p],
+                     b.dy[p], b.dz[p]);
+    }
+    nb = 0;
+  };
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *const touch = firsttouch[i];
+    double *const allhistory = firsthistory[i];
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const sus::PairConstants *const crow = &consts[itype * ntp1];
+    const int *const clsrow = &block_class[itype * ntp1];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double radi = radius[i];
+    const double vxi = v[3 * i], vyi = v[3 * i + 1], vzi = v[3 * i + 2];
+    const double wxi = omega[3 * i], wyi = omega[3 * i + 1], wzi = omega[3 * i + 2];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      double *const hist = &allhistory[nh * jj];
+      const double delx = xi - x[3 * j];
+      const double dely = yi - x[3 * j + 1];
+      const double delz = zi - x[3 * j + 2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const sus::PairConstants &c = crow[jtype];
+      const double radj = radius[j];
+      const double reach = radi + radj + c.reach;
+      if (rsq >= reach * reach) {
+        touch[jj] = 0;
+        sus::reset_history(c, hist);
+        continue;
+      }
+      const int cls = clsrow[jtype];
+      if (cls != cls_of_block) {
+        flush();
+        cls_of_block = cls;
+      }
+      const int p = nb++;
+      bi[p] = i;
+      bj[p] = j;
+      bcls[p] = itype * ntp1 + jtype;
+      btouch[p] = &touch[jj];
+      bhist[p] = hist;
+      b.dx[p] = delx;
+      b.dy[p] = dely;
+      b.dz[p] = delz;
+      b.a1[p] = radi;
+      b.a2[p] = radj;
+      b.ux[p] = vxi - v[3 * j];
+      b.uy[p] = vyi - v[3 * j + 1];
+      b.uz[p] = vzi - v[3 * j + 2];
+      b.w1x[p] = wxi;
+      b.w1y[p] = wyi;
+      b.w1z[p] = wzi;
+      b.w2x[p] = omega[3 * j];
+      b.w2y[p] = omega[3 * j + 1];
+      b.w2z[p] = omega[3 * j + 2];
+      if (nb == B) flush();
+    }
+  }
+  flush();
+  if (cur_i >= 0) {
+    f[3 * cur_i] += fi.x;
+    f[3 * cur_i + 1] += fi.y;
+    f[3 * cur_i + 2] += fi.z;
+    torque[3 * cur_i] += ti.x;
+    torque[3 * cur_i + 1] += ti.y;
+    torque[3 * cur_i + 2] += ti.z;
   }
 }
 

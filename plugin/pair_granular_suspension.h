@@ -15,6 +15,7 @@ PairStyle(granular/suspension,PairLBFSGranularSuspension);
 #include "pair.h"
 #include "suspension_kernels.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,13 @@ class PairLBFSGranularSuspension : public Pair {
   lbfs::suspension::PairModel &model(int i, int j) { return models[i * ntp1 + j]; }
   void allocate();
   template <int NEWTON_PAIR, int EVFLAG> void eval();
+  // models acting beyond contact: blocks of pairs through the vectorised kernel
+  template <int NEWTON_PAIR, int EVFLAG> void eval_blocked();
+  // per type pair, the lowest type pair index with the same block constants (init_one resets)
+  std::vector<int> block_class;
+  int block_class_valid = 0;
+  void build_block_classes();
+  std::unique_ptr<lbfs::suspension::PairBlock> block;    // pair block of eval_blocked()
 };
 
 }    // namespace LAMMPS_NS

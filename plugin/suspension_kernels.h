@@ -14,7 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 
 // The per-pair functions are forced inline into the pair style's loop: called out of line,
 // the 160-byte PairOutput is zeroed and returned through memory on every pair (perf showed
@@ -344,7 +346,7 @@ struct PairGeometry {
   double xa = 0.0, ya = 0.0, yb1 = 0.0, yb2 = 0.0, yc11 = 0.0, yc12 = 0.0, yc22 = 0.0;
 };
 
-inline PairGeometry pair_geometry(const LubricationConstants &c, double a1, double a2)
+LBFS_SUSP_INLINE PairGeometry pair_geometry(const LubricationConstants &c, double a1, double a2)
 {
   PairGeometry g;
   g.a1 = a1;
@@ -691,6 +693,257 @@ inline PairOutput evaluate_wall(const PairModel &m, const PairInput &in, const V
 {
   const PairConstants c = pair_constants(m, mu_f);
   return evaluate_wall(c, wall_geometry(c.lubrication, in.a1), in, n, h, history, dt, update);
+}
+
+// ------------------------------------------------------------------------------------------
+// Vectorisable evaluation of the beyond-contact part (repulsion + lubrication) of many pairs.
+//
+// The pair style gathers the pairs within reach into a PairBlock (structure of arrays), calls
+// evaluate_block once per block and then adds the contact part of the few touching pairs with
+// contact_forces(), exactly as evaluate_pair does. Each lane runs the same operations, in the
+// same order, as evaluate_pair for that pair (pair_geometry, lubrication_resistances and
+// lubrication_forces are the same functions; the branches become selects), so the result of a
+// pair does not depend on its lane or position. The one difference is the logarithm and the
+// exponential: std::log/std::exp are calls the vectoriser cannot use, so `VecMath` below has
+// branch-free versions (fdlibm/musl algorithms, at most 1 ulp from the correctly rounded
+// value, tested against std::log/std::exp in test_suspension_kernels). Instantiated with
+// StdMath the block gives bitwise what evaluate_pair gives (tested).
+// ------------------------------------------------------------------------------------------
+namespace detail {
+LBFS_SUSP_INLINE std::uint64_t bits_of(double x)
+{
+  std::uint64_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+LBFS_SUSP_INLINE double double_of(std::uint64_t u)
+{
+  double x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+}    // namespace detail
+
+struct VecMath {
+  // ln x for finite, positive, normal x (musl's log: x = 2^k m, m in [sqrt(2)/2, sqrt(2)),
+  // f = m - 1, s = f/(2 + f), log(1 + f) = 2 artanh s by a degree-14 polynomial; < 1 ulp).
+  // Integer work in 64-bit lanes only; k goes to double through the 2^52 trick, so no
+  // int-to-double conversion instruction is needed.
+  static LBFS_SUSP_INLINE double log(double x)
+  {
+    constexpr double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    constexpr double lg1 = 6.666666666666735130e-01, lg2 = 3.999999999940941908e-01,
+                     lg3 = 2.857142874366239149e-01, lg4 = 2.222219843214978396e-01,
+                     lg5 = 1.818357216161805012e-01, lg6 = 1.531383769920937332e-01,
+                     lg7 = 1.479819860511658591e-01;
+    const std::uint64_t ix = detail::bits_of(x);
+    // move the mantissa into [sqrt(2)/2, sqrt(2)) and the exponent into k
+    const std::uint64_t hx = (ix >> 32) + (0x3ff00000 - 0x3fe6a09e);
+    const std::uint64_t e = hx >> 20;    // biased k, in [1, 2046]
+    const std::uint64_t mx = (((hx & 0x000fffff) + 0x3fe6a09e) << 32) | (ix & 0xffffffff);
+    const double dk = (detail::double_of(0x4330000000000000ULL | e) - 4503599627370496.0) - 1023.0;
+    const double f = detail::double_of(mx) - 1.0;
+    const double hfsq = 0.5 * f * f;
+    const double s = f / (2.0 + f);
+    const double z = s * s;
+    const double w = z * z;
+    const double t1 = w * (lg2 + w * (lg4 + w * lg6));
+    const double t2 = z * (lg1 + w * (lg3 + w * (lg5 + w * lg7)));
+    const double r = t2 + t1;
+    return s * (hfsq + r) + dk * ln2_lo - hfsq + f + dk * ln2_hi;
+  }
+
+  // e^x for x <= 0 (musl's exp: x = k ln2 + r, |r| <= ln2/2, e^r = 1 + 2r/(2 - c(r)) with a
+  // degree-10 polynomial c; < 1 ulp). k by the round-to-nearest shifter; 2^k applied in two
+  // exact halves so that results down to the subnormal range are right; below -746 the
+  // result is 0 (e^-746 rounds to 0 in double).
+  static LBFS_SUSP_INLINE double exp(double x)
+  {
+    constexpr double ln2hi = 6.93147180369123816490e-01, ln2lo = 1.90821492927058770002e-10,
+                     invln2 = 1.44269504088896338700e+00;
+    constexpr double p1 = 1.66666666666666019037e-01, p2 = -2.77777777770155933842e-03,
+                     p3 = 6.61375632143793436117e-05, p4 = -1.65339022054652515390e-06,
+                     p5 = 4.13813679705723846039e-08;
+    constexpr double shifter = 6755399441055744.0;    // 1.5 * 2^52
+    const double xc = std::max(std::min(x, 0.0), -746.0);
+    const double t = xc * invln2 + shifter;
+    const double kd = t - shifter;    // round(x / ln2), exact
+    const double hi = xc - kd * ln2hi;    // exact: ln2hi has 32 trailing zero bits
+    const double lo = kd * ln2lo;
+    const double r = hi - lo;
+    const double rr = r * r;
+    const double c = r - rr * (p1 + rr * (p2 + rr * (p3 + rr * (p4 + rr * p5))));
+    const double y = 1.0 + ((r * c / (2.0 - c) - lo) + hi);
+    // k in [-1077, 0]: k1 = k/2 rounded towards -inf, k2 = k - k1, both >= -539
+    const std::int64_t k =
+        static_cast<std::int64_t>(detail::bits_of(t) - detail::bits_of(shifter));
+    const std::int64_t k1 = k >> 1, k2 = k - k1;
+    const double s1 = detail::double_of(static_cast<std::uint64_t>(k1 + 1023) << 52);
+    const double s2 = detail::double_of(static_cast<std::uint64_t>(k2 + 1023) << 52);
+    return (x < -746.0) ? 0.0 : (y * s1) * s2;
+  }
+};
+
+// the libm functions, for the tests (bitwise equality with evaluate_pair)
+struct StdMath {
+  static double log(double x) { return std::log(x); }
+  static double exp(double x) { return std::exp(x); }
+};
+
+// Pairs of one block, structure of arrays. Inputs (filled by the caller): d = x1 - x2, the
+// radii, u = v1 - v2, the spins. Outputs: n, the gap h, the beyond-contact force f on 1 and the
+// torques t1, t2 (repulsion + lubrication, what evaluate_pair has before the contact part),
+// and the repulsion energy.
+struct PairBlock {
+  static constexpr int kSize = 64;
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize], a1[kSize], a2[kSize];
+  alignas(64) double ux[kSize], uy[kSize], uz[kSize];
+  alignas(64) double w1x[kSize], w1y[kSize], w1z[kSize], w2x[kSize], w2y[kSize], w2z[kSize];
+  alignas(64) double nx[kSize], ny[kSize], nz[kSize], h[kSize];
+  alignas(64) double fx[kSize], fy[kSize], fz[kSize];
+  alignas(64) double t1x[kSize], t1y[kSize], t1z[kSize], t2x[kSize], t2y[kSize], t2z[kSize];
+  alignas(64) double energy[kSize];
+};
+
+// lubrication_gap_terms without branches, the logarithm from Math. GCC 12 does not vectorise
+// a select on a loop-invariant bool, so the form and the regularisation are template
+// parameters, and "off" is a lane-wise comparison h <= off_below (+inf: lubrication disabled,
+// 0: lubrication/contact off, -inf: on everywhere).
+template <class Math, bool FULL, bool SHIFT>
+LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms_select(const LubricationConstants &c,
+                                                                  double off_below, double ell,
+                                                                  double h)
+{
+  const double ht = SHIFT ? std::max(h, 0.0) + c.delta : std::max(h, c.delta);
+  const double inv_ht = 1.0 / ht;
+  LubricationGapTerms g;
+  if (!FULL) {
+    const double l = Math::log(ht);
+    g.sn = ell * std::max(inv_ht - c.inv_cut_n, 0.0);
+    g.lt = std::max(c.ln_cut_t - l, 0.0);
+    g.lr = std::max(c.ln_cut_r - l, 0.0);
+  } else {
+    const double l = Math::log(ell * inv_ht);
+    g.sn = (h < c.cut_n) ? ell * inv_ht : 0.0;
+    g.lt = (h < c.cut_t) ? l : 0.0;
+    g.lr = (h < c.cut_r) ? l : 0.0;
+  }
+  const bool off = h <= off_below;
+  g.sn = off ? 0.0 : g.sn;
+  g.lt = off ? 0.0 : g.lt;
+  g.lr = off ? 0.0 : g.lr;
+  return g;
+}
+
+template <class Math, bool FULL, bool SHIFT>
+inline void evaluate_block_form(const PairConstants &c, PairBlock &b, int n)
+{
+  const LubricationConstants lc = c.lubrication;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double off_below = !lc.enabled ? inf : (lc.in_contact ? -inf : 0.0);
+  // repulsion acts for h < rcut (never when disabled)
+  const double rcut = c.repulsion.enabled ? c.repulsion.cut : -inf;
+  const double fr = c.repulsion.fr, lambda = c.repulsion.lambda;
+  const double inv_lambda = c.inv_lambda;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
+  for (int p = 0; p < n; ++p) {
+    const Vec3 d{b.dx[p], b.dy[p], b.dz[p]};
+    const double a1 = b.a1[p], a2 = b.a2[p];
+    const double r = norm(d);
+    const Vec3 nn = (1.0 / r) * d;
+    const double h = r - a1 - a2;
+    // repulsion_force_energy
+    const bool rep = h < rcut;
+    const double ex = Math::exp((rep && h > 0.0) ? -h * inv_lambda : 0.0);
+    const double fe = fr * ex;
+    const double frep = rep ? ((h <= 0.0) ? fr : fe) : 0.0;
+    const double erep = rep ? ((h <= 0.0) ? fr * (lambda - h) : fe * lambda) : 0.0;
+    // lubrication (pair_geometry recomputed per pair: one division, no cache look-up)
+    const PairGeometry geo = pair_geometry(lc, a1, a2);
+    const LubricationResistances res = lubrication_resistances(
+        geo, lubrication_gap_terms_select<Math, FULL, SHIFT>(lc, off_below, geo.abar, h));
+    const Vec3 u{b.ux[p], b.uy[p], b.uz[p]};
+    const Vec3 w1{b.w1x[p], b.w1y[p], b.w1z[p]};
+    const Vec3 w2{b.w2x[p], b.w2y[p], b.w2z[p]};
+    const PairForces lf = lubrication_forces(res, nn, u, w1, w2);
+    const Vec3 f1 = frep * nn + lf.f1;
+    b.nx[p] = nn.x;
+    b.ny[p] = nn.y;
+    b.nz[p] = nn.z;
+    b.h[p] = h;
+    b.fx[p] = f1.x;
+    b.fy[p] = f1.y;
+    b.fz[p] = f1.z;
+    b.t1x[p] = lf.t1.x;
+    b.t1y[p] = lf.t1.y;
+    b.t1z[p] = lf.t1.z;
+    b.t2x[p] = lf.t2.x;
+    b.t2y[p] = lf.t2.y;
+    b.t2z[p] = lf.t2.z;
+    b.energy[p] = erep;
+  }
+}
+
+// pairs [0, n) of b, all with the constants c (only c.lubrication, c.repulsion, c.inv_lambda
+// are read). The loop has no calls and no branches that depend on the lane.
+template <class Math> inline void evaluate_block(const PairConstants &c, PairBlock &b, int n)
+{
+  if (c.lubrication.full) {
+    if (c.lubrication.shift)
+      evaluate_block_form<Math, true, true>(c, b, n);
+    else
+      evaluate_block_form<Math, true, false>(c, b, n);
+  } else {
+    if (c.lubrication.shift)
+      evaluate_block_form<Math, false, true>(c, b, n);
+    else
+      evaluate_block_form<Math, false, false>(c, b, n);
+  }
+}
+
+// Pair p of an evaluated block, completed as evaluate_pair completes it: the history reset
+// when open, the contact part (normal, tangential, rolling) when touching. c = the pair's own
+// constants (the contact part may differ between type pairs of one block); meff as in
+// PairInput (only the restitution dashpot reads it).
+LBFS_SUSP_INLINE PairOutput complete_block_pair(const PairConstants &c, const PairBlock &b, int p,
+                                                double meff, double *history, double dt,
+                                                bool update)
+{
+  PairOutput out;
+  out.f1 = {b.fx[p], b.fy[p], b.fz[p]};
+  out.t1 = {b.t1x[p], b.t1y[p], b.t1z[p]};
+  out.t2 = {b.t2x[p], b.t2y[p], b.t2z[p]};
+  out.energy = b.energy[p];
+  const double h = b.h[p];
+  out.gap = h;
+  if (h >= 0.0) {
+    reset_history(c, history);
+    return out;
+  }
+  const double a1 = b.a1[p], a2 = b.a2[p];
+  const Vec3 n{b.nx[p], b.ny[p], b.nz[p]};
+  const Vec3 u{b.ux[p], b.uy[p], b.uz[p]};
+  const Vec3 w1{b.w1x[p], b.w1y[p], b.w1z[p]};
+  const Vec3 w2{b.w2x[p], b.w2y[p], b.w2z[p]};
+  const Vec3 vt = tangential_part(u, n) - cross(a1 * w1 + a2 * w2, n);
+  const double aeff = a1 * a2 / (a1 + a2);    // as pair_geometry computes it
+  contact_forces(c, out, -h, n, u, vt, w1, w2, a1, a2, aeff, meff, history, dt, update);
+  return out;
+}
+
+// Do two type pairs share what evaluate_block reads? (Then their pairs may share a block.)
+inline bool same_block_constants(const PairConstants &a, const PairConstants &b)
+{
+  const LubricationConstants &x = a.lubrication, &y = b.lubrication;
+  return x.enabled == y.enabled && x.full == y.full && x.shift == y.shift &&
+      x.in_contact == y.in_contact && x.delta == y.delta && x.cut_n == y.cut_n &&
+      x.cut_t == y.cut_t && x.cut_r == y.cut_r && x.inv_cut_n == y.inv_cut_n &&
+      x.ln_cut_t == y.ln_cut_t && x.ln_cut_r == y.ln_cut_r && x.alpha0 == y.alpha0 &&
+      a.repulsion.enabled == b.repulsion.enabled && a.repulsion.fr == b.repulsion.fr &&
+      a.repulsion.lambda == b.repulsion.lambda && a.repulsion.cut == b.repulsion.cut &&
+      a.inv_lambda == b.inv_lambda;
 }
 
 // ------------------------------------------------------------------------------------------
