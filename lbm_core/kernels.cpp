@@ -81,6 +81,21 @@ inline void stream_store(double *p, const V &v)
 #endif
 }
 
+// Lanes 0..len-1 of a vector from / to memory. A memcpy of run-time length is a library call
+// (measured: 3 calls per vector for the node force were a tenth of the tank's kernel time).
+inline void load_lanes(V &v, const double *p, int len)
+{
+  if (len == kW8) {
+    __builtin_memcpy(&v, p, sizeof(V));
+    return;
+  }
+  for (int l = 0; l < len; ++l) v[l] = p[l];
+}
+inline void store_lanes(double *p, const V &v, int len)
+{
+  for (int l = 0; l < len; ++l) p[l] = v[l];
+}
+
 // Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
 template <bool kNodeForce>
 void fast_row(const Block &b, const double *a, double *out, std::size_t base, int nx,
@@ -119,7 +134,7 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
     } else {
       for (int i = 0; i < kQ; ++i) {
         f[i] = V{} + kW[i];    // padding lanes: fluid at rest, rho = 1 (no division by 0)
-        __builtin_memcpy(&f[i], src[i] + x0, sizeof(double) * len);
+        load_lanes(f[i], src[i] + x0, len);
       }
     }
     V rho = f[0], jx = f[1] - f[2], jy = f[3] - f[4], jz = f[5] - f[6];
@@ -134,9 +149,9 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
     V fx = V{} + p.force[0], fy = V{} + p.force[1], fz = V{} + p.force[2];
     if (kNodeForce) {
       V t[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0};
-      __builtin_memcpy(&t[0], nfx + x0, sizeof(double) * len);
-      __builtin_memcpy(&t[1], nfy + x0, sizeof(double) * len);
-      __builtin_memcpy(&t[2], nfz + x0, sizeof(double) * len);
+      load_lanes(t[0], nfx + x0, len);
+      load_lanes(t[1], nfy + x0, len);
+      load_lanes(t[2], nfz + x0, len);
       fx += t[0];
       fy += t[1];
       fz += t[2];
@@ -156,7 +171,7 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
       vm += rho;
       vum = u2 > vum ? u2 : vum;
     } else {
-      for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(double) * len);
+      for (int i = 0; i < kQ; ++i) store_lanes(dst[i] + x0, f[i], len);
       for (int l = 0; l < len; ++l) {
         m += rho[l];
         um = std::max(um, u2[l]);
@@ -478,28 +493,39 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     const int g[3] = {off.x + x, off.y + y, off.z + z};
     return outside_axes(dom, g) != 0;
   };
-  // liq: 1 per plain-liquid cell, rows of e.x + 2 bytes (x = -1 .. e.x), ghost rows included.
-  // row_liquid: 1 if a whole row (ghost ends included) is plain liquid. A cell takes the fast
-  // path when its 3 x 3 x 3 neighbourhood is plain liquid, so an interface or a wall only
-  // pushes its own neighbours onto the general per-link path, not whole rows.
+  // liq: per cell of rows of e.x + 2 bytes (x = -1 .. e.x), ghost rows included: bit 0 if the
+  // cell can be pulled from as it is (liquid, interface or a prefilled box wall), bit 1 if it is
+  // plain liquid. A cell takes the fast path when it is liquid and its 3 x 3 x 3 neighbourhood can
+  // be pulled from as it is: a liquid cell next to the interface only reads the interface cells'
+  // PDFs (their mass exchange is their own business), so only interface cells, cells next to
+  // moving or inner solids and gas rows go the general per-link way. Row flags: row_nb, all
+  // cells (ghost ends included) have bit 0; row_ctr, all interior cells are liquid; row_gas, all
+  // interior cells are gas (nothing to compute).
   const std::size_t rl = static_cast<std::size_t>(e.x) + 2;
   static thread_local std::vector<unsigned char> liq_buf;
   liq_buf.resize(rl * se.y * se.z);
   unsigned char *liq = liq_buf.data();
-  std::vector<unsigned char> row_liquid(static_cast<std::size_t>(se.y) * se.z);
+  const std::size_t nrows = static_cast<std::size_t>(se.y) * se.z;
+  std::vector<unsigned char> row_nb(nrows), row_ctr(nrows), row_gas(nrows);
 #pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
   for (int r = 0; r < se.y * se.z; ++r) {
     const int y = r % se.y - 1, z = r / se.y - 1;
     const std::uint16_t *fl = b.flags.data() + b.index(-1, y, z);
     unsigned char *L = liq + rl * r;
     const bool ghost_row = y < 0 || z < 0 || y >= e.y || z >= e.z;
-    unsigned char all = 1;
+    unsigned char all = 3, gas = 1;
     for (std::size_t x = 0; x < rl; ++x) {
-      L[x] = fl[x] == kLiquid;
-      if (!L[x] && (ghost_row || x == 0 || x + 1 == rl)) L[x] = prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z);
-      all &= L[x];
+      const std::uint16_t t = fl[x] & 0xFF;
+      unsigned char v = static_cast<unsigned char>((t == kLiquid ? 3 : 0) | (t == kInterface ? 1 : 0));
+      const bool end = x == 0 || x + 1 == rl;
+      if (!v && (ghost_row || end) && prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z)) v = 1;
+      L[x] = v;
+      all &= end ? (v | 2) : v;
+      if (!end) gas &= t == kGas;
     }
-    row_liquid[r] = all;
+    row_nb[r] = all & 1;
+    row_ctr[r] = (all >> 1) & 1;
+    row_gas[r] = gas;
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
 
@@ -511,9 +537,11 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     reduction(max : um) reduction(|| : bad) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
-      bool whole = true;
+      const std::size_t rc = static_cast<std::size_t>(y + 1) + se.y * (z + 1);    // this row
+      if (row_gas[rc]) continue;
+      bool whole = row_ctr[rc];
       for (int dz = 0; dz < 3; ++dz)
-        for (int dy = 0; dy < 3; ++dy) whole = whole && row_liquid[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
+        for (int dy = 0; dy < 3; ++dy) whole = whole && row_nb[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
       const std::size_t base = b.index(0, y, z);
       auto run_fast = [&](int x0, int len) {
         double m = 0.0, u2 = 0.0;
@@ -531,8 +559,10 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
       }
       // Per-cell mask of this row, then alternate fast spans and general cells.
       static thread_local std::vector<unsigned char> mask_buf;
-      mask_buf.assign(static_cast<std::size_t>(e.x), 1);
+      mask_buf.resize(static_cast<std::size_t>(e.x));
       unsigned char *mask = mask_buf.data();
+      const unsigned char *Lc = liq + rl * rc;
+      for (int x = 0; x < e.x; ++x) mask[x] = (Lc[x + 1] >> 1) & 1;
       for (int dz = 0; dz < 3; ++dz)
         for (int dy = 0; dy < 3; ++dy) {
           const unsigned char *L = liq + rl * (static_cast<std::size_t>(y + dy) + se.y * (z + dz));

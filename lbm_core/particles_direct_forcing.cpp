@@ -125,7 +125,33 @@ void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingSt
             // guess for the gas links of an interface node mispredicts u_f, so the forcing is
             // not dead-beat there and a node at a trapped gas pocket grew unstable.
             double rho[kChunk], jx[kChunk], jy[kChunk], jz[kChunk];
-            for (int q = 0; q < len; ++q) {
+            // Fast path: every source cell of the chunk (its 3 x 3 neighbour rows, one cell
+            // beyond each end) is fluid, so each node is a plain sum of 19 pulled PDFs. Summed
+            // direction by direction over the chunk (vectorised), each node in the order 0..18
+            // as below (terms with c = 0 dropped: adding 0 * v is exact), so bitwise the same.
+            bool all_fluid = true;
+            for (int dz = -1; dz <= 1 && all_fluid; ++dz)
+              for (int dy = -1; dy <= 1; ++dy) {
+                const std::uint16_t *fr = b.flags.data() + b.index(x0 - 1, y + dy, z + dz);
+                unsigned bad = 0;
+                for (int q = 0; q < len + 2; ++q) bad |= static_cast<unsigned>((fr[q] & 0xFF) - kLiquid) > 1u;
+                if (bad) {
+                  all_fluid = false;
+                  break;
+                }
+              }
+            if (all_fluid) {
+              for (int q = 0; q < len; ++q) rho[q] = jx[q] = jy[q] = jz[q] = 0.0;
+#pragma GCC unroll 19
+              for (int i = 0; i < kQ; ++i) {
+                const double *src = a + i * n + (c0 - b.neighbour_offset(i));
+                for (int q = 0; q < len; ++q) rho[q] += src[q];
+                if (kCx[i]) for (int q = 0; q < len; ++q) jx[q] += kCx[i] > 0 ? src[q] : -src[q];
+                if (kCy[i]) for (int q = 0; q < len; ++q) jy[q] += kCy[i] > 0 ? src[q] : -src[q];
+                if (kCz[i]) for (int q = 0; q < len; ++q) jz[q] += kCz[i] > 0 ? src[q] : -src[q];
+              }
+            }
+            for (int q = 0; q < len && !all_fluid; ++q) {
               const std::size_t c = c0 + q;
               double sr = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
               bool have_old = false;

@@ -199,8 +199,14 @@ void run(const Config &cfg, int threads)
               st.stats().n_interface, std::abs(st.stats().mass / st.initial_mass() - 1.0));
   double fz = 0.0;
   for (const SphereLoad &l : suspension.loads()) fz += l.force[2];
-  std::printf("      impactor F = (%.3e, %.3e, %.3e); suspension sum Fz = %.3e\n", impactor.loads()[0].force[0],
-              impactor.loads()[0].force[1], impactor.loads()[0].force[2], fz);
+  // Weighted sum of every particle's force and torque, to full precision: equal checksums
+  // before and after a change mean the loads did not change (to the last bit, in practice).
+  double check = 0.0;
+  for (std::size_t k = 0; k < suspension.loads().size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      check += (k + 1.0) * (d + 1.0) * (suspension.loads()[k].force[d] + 7.0 * suspension.loads()[k].torque[d]);
+  std::printf("      impactor F = (%.3e, %.3e, %.3e); suspension sum Fz = %.3e; loads checksum %.17e\n",
+              impactor.loads()[0].force[0], impactor.loads()[0].force[1], impactor.loads()[0].force[2], fz, check);
 }
 
 }    // namespace
