@@ -19,6 +19,7 @@
 #include "utils.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <type_traits>
 
@@ -60,6 +61,19 @@ bool is_option_keyword(const char *w)
   for (const char *k : option_keywords)
     if (std::strcmp(k, w) == 0) return true;
   return false;
+}
+
+// An open pair: clear its touch flag and zero its history. Only a pair flagged as touching
+// can have a non-zero history: FixNeighHistory::post_neighbor() gives every pair it flags 0
+// zero values, and this style zeroes the history whenever it clears the flag. So the
+// stores (the bottleneck of the blocked loop, ~10 000 open pairs per step against ~500
+// touching) are done only for a flagged pair, with the same result as doing them always.
+inline void reset_if_touching(const sus::PairConstants &c, int &touch, double *hist)
+{
+  if (touch) {
+    touch = 0;
+    sus::reset_history(c, hist);
+  }
 }
 
 double mix_geom(double a, double b) { return std::sqrt(a * b); }
@@ -843,8 +857,6 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   const bool update_history = !update->setupflag;
 
   const double *const x = atom->x[0];
-  const double *const v = atom->v[0];
-  const double *const omega = atom->omega[0];
   double *const f = atom->f[0];
   double *const torque = atom->torque[0];
   const double *const radius = atom->radius;
@@ -852,6 +864,11 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   const int *const type = atom->type;
   const int nlocal = atom->nlocal;
   const int nh = size_history;
+  sus::AtomArrays at;
+  at.x = x;
+  at.v = atom->v[0];
+  at.omega = atom->omega[0];
+  at.radius = radius;
 
   const int inum = list->inum;
   const int *const ilist = list->ilist;
@@ -863,42 +880,53 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   if (!block) block.reset(new sus::PairBlock);
   sus::PairBlock &b = *block;
   constexpr int B = sus::PairBlock::kSize;
-  // per block entry: the atoms, the type pair, where its touch flag and history live
-  int bi[B], bj[B], bcls[B];
-  int *btouch[B];
-  double *bhist[B];
+  int bjj[B];    // position in i's neighbour list (touch flag, history)
   int nb = 0, cls_of_block = -1;
 
   // running sums on the current atom i (flushed when i changes, as eval() does at list end)
   int cur_i = -1;
   sus::Vec3 fi, ti;
+  auto flush_i = [&]() {
+    if (cur_i < 0) return;
+    f[3 * cur_i] += fi.x;
+    f[3 * cur_i + 1] += fi.y;
+    f[3 * cur_i + 2] += fi.z;
+    torque[3 * cur_i] += ti.x;
+    torque[3 * cur_i + 1] += ti.y;
+    torque[3 * cur_i + 2] += ti.z;
+  };
 
   auto flush = [&]() {
     if (nb == 0) return;
-    sus::evaluate_block<sus::VecMath>(consts[cls_of_block], b, nb);
+    sus::evaluate_block<sus::VecMath>(consts[cls_of_block], at, b, nb);
     for (int p = 0; p < nb; p++) {
-      const int i = bi[p], j = bj[p];
+      const int i = b.i[p], j = b.j[p], jj = bjj[p];
       if (i != cur_i) {
-        if (cur_i >= 0) {
-          f[3 * cur_i] += fi.x;
-          f[3 * cur_i + 1] += fi.y;
-          f[3 * cur_i + 2] += fi.z;
-          torque[3 * cur_i] += ti.x;
-          torque[3 * cur_i + 1] += ti.y;
-          torque[3 * cur_i + 2] += ti.z;
-        }
+        flush_i();
         cur_i = i;
         fi = sus::Vec3{};
         ti = sus::Vec3{};
       }
-      const sus::PairConstants &c = consts[bcls[p]];
-      // the effective mass only enters the restitution dashpot of a touching pair
-      const double meff = (b.h[p] < 0.0 && c.normal.damping == sus::DampingModel::Restitution)
-          ? rmass[i] * rmass[j] / (rmass[i] + rmass[j])
-          : 0.0;
-      const sus::PairOutput o =
-          sus::complete_block_pair(c, b, p, meff, bhist[p], dt, update_history);
-      *btouch[p] = o.touching ? 1 : 0;
+      const sus::PairConstants &c = consts[type[i] * ntp1 + type[j]];
+      double *const hist = &firsthistory[i][nh * jj];
+      int &touch = firsttouch[i][jj];
+      sus::PairOutput o;
+      if (b.h[p] >= 0.0) {
+        // open: what complete_block_pair does, but the history is only zeroed when the pair
+        // was touching (see reset_if_touching)
+        o.f1 = {b.fx[p], b.fy[p], b.fz[p]};
+        o.t1 = {b.t1x[p], b.t1y[p], b.t1z[p]};
+        o.t2 = {b.t2x[p], b.t2y[p], b.t2z[p]};
+        o.energy = b.energy[p];
+        reset_if_touching(c, touch, hist);
+      } else {
+        // the effective mass only enters the restitution dashpot
+        const double meff = (c.normal.damping == sus::DampingModel::Restitution)
+            ? rmass[i] * rmass[j] / (rmass[i] + rmass[j])
+            : 0.0;
+        o = sus::complete_block_pair(c, at, b, p, meff, hist, dt, update_history);
+        touch = 1;
+      }
       fi = fi + o.f1;
       ti = ti + o.t1;
       if (NEWTON_PAIR || j < nlocal) {
@@ -910,8 +938,9 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
         torque[3 * j + 2] += o.t2.z;
       }
       if (EVFLAG)
-        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z, b.dx[p],
-                     b.dy[p], b.dz[p]);
+        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z,
+                     x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1],
+                     x[3 * i + 2] - x[3 * j + 2]);
     }
     nb = 0;
   };
@@ -927,23 +956,18 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
     const int *const clsrow = &block_class[itype * ntp1];
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     const double radi = radius[i];
-    const double vxi = v[3 * i], vyi = v[3 * i + 1], vzi = v[3 * i + 2];
-    const double wxi = omega[3 * i], wyi = omega[3 * i + 1], wzi = omega[3 * i + 2];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      double *const hist = &allhistory[nh * jj];
       const double delx = xi - x[3 * j];
       const double dely = yi - x[3 * j + 1];
       const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const sus::PairConstants &c = crow[jtype];
-      const double radj = radius[j];
-      const double reach = radi + radj + c.reach;
+      const double reach = radi + radius[j] + c.reach;
       if (rsq >= reach * reach) {
-        touch[jj] = 0;
-        sus::reset_history(c, hist);
+        reset_if_touching(c, touch[jj], &allhistory[nh * jj]);
         continue;
       }
       const int cls = clsrow[jtype];
@@ -951,38 +975,14 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
         flush();
         cls_of_block = cls;
       }
-      const int p = nb++;
-      bi[p] = i;
-      bj[p] = j;
-      bcls[p] = itype * ntp1 + jtype;
-      btouch[p] = &touch[jj];
-      bhist[p] = hist;
-      b.dx[p] = delx;
-      b.dy[p] = dely;
-      b.dz[p] = delz;
-      b.a1[p] = radi;
-      b.a2[p] = radj;
-      b.ux[p] = vxi - v[3 * j];
-      b.uy[p] = vyi - v[3 * j + 1];
-      b.uz[p] = vzi - v[3 * j + 2];
-      b.w1x[p] = wxi;
-      b.w1y[p] = wyi;
-      b.w1z[p] = wzi;
-      b.w2x[p] = omega[3 * j];
-      b.w2y[p] = omega[3 * j + 1];
-      b.w2z[p] = omega[3 * j + 2];
-      if (nb == B) flush();
+      b.i[nb] = i;
+      b.j[nb] = j;
+      bjj[nb] = jj;
+      if (++nb == B) flush();
     }
   }
   flush();
-  if (cur_i >= 0) {
-    f[3 * cur_i] += fi.x;
-    f[3 * cur_i + 1] += fi.y;
-    f[3 * cur_i + 2] += fi.z;
-    torque[3 * cur_i] += ti.x;
-    torque[3 * cur_i + 1] += ti.y;
-    torque[3 * cur_i + 2] += ti.z;
-  }
+  flush_i();
 }
 
 /* ----------------------------------------------------------------------

@@ -356,16 +356,21 @@ LBFS_SUSP_INLINE PairGeometry pair_geometry(const LubricationConstants &c, doubl
   g.aeff = a1 * a2 / s;
   const double s2 = s * s;
   const double q = 1.0 / (s2 * s2);
-  const double alpha = c.alpha0 * g.abar;
+  // the numeric factors folded and common products shared: in the vectorised block kernel
+  // the multiplier ports are the bottleneck (36 multiplications here instead of ~55, and no
+  // division by 15 or 5; the factors change by round-off only)
+  const double base = c.alpha0 * g.abar * q;    // alpha/s^4
+  const double b2 = base * g.abar;               // alpha abar/s^4
   const double a11 = a1 * a1, a22 = a2 * a2, a12 = a1 * a2;
-  g.xa = 6.0 * alpha * 4.0 * a11 * a22 * q;
-  g.ya = 6.0 * alpha * 8.0 * a12 * (2.0 * a11 + a12 + 2.0 * a22) * q / 15.0;
-  g.yb1 = 4.0 * alpha * g.abar * (-4.0 * a11 * a2 * (4.0 * a1 + a2)) * q / 5.0;
-  g.yb2 = 4.0 * alpha * g.abar * 4.0 * a1 * a22 * (a1 + 4.0 * a2) * q / 5.0;
-  const double cr = 8.0 * alpha * g.abar * g.abar * q / 5.0;
-  g.yc11 = cr * 16.0 * a11 * a12;
-  g.yc12 = cr * 4.0 * a11 * a22;
-  g.yc22 = cr * 16.0 * a12 * a22;
+  const double p22 = a12 * a12;    // a1^2 a2^2
+  g.xa = (6.0 * 4.0) * base * p22;
+  g.ya = (6.0 * 8.0 / 15.0) * base * a12 * (2.0 * (a11 + a22) + a12);
+  g.yb1 = (-4.0 * 4.0 / 5.0) * b2 * a11 * a2 * (4.0 * a1 + a2);
+  g.yb2 = (4.0 * 4.0 / 5.0) * b2 * a1 * a22 * (a1 + 4.0 * a2);
+  const double cr = (8.0 / 5.0) * b2 * g.abar;    // 8 alpha abar^2/(5 s^4)
+  g.yc11 = 16.0 * cr * a11 * a12;
+  g.yc12 = 4.0 * cr * p22;
+  g.yc22 = 16.0 * cr * a12 * a22;
   return g;
 }
 
@@ -424,11 +429,13 @@ LBFS_SUSP_INLINE PairForces lubrication_forces(const LubricationResistances &r, 
                                      const Vec3 &u, const Vec3 &w1, const Vec3 &w2)
 {
   PairForces out;
-  const Vec3 uperp = tangential_part(u, n);
   const Vec3 w1perp = tangential_part(w1, n);
   const Vec3 w2perp = tangential_part(w2, n);
   const Vec3 uxn = cross(u, n);
-  out.f1 = -(r.XA * dot(u, n)) * n - r.YA * uperp - r.YB1 * cross(w1, n) + r.YB2 * cross(w2, n);
+  // -X_A (u.n) n - Y_A u_perp - (Y_B1 w1 - Y_B2 w2) x n, with u_perp = u - (u.n) n expanded
+  // and one cross product (fewer multiplications for the block kernel; round-off only)
+  const double un = dot(u, n);
+  out.f1 = ((r.YA - r.XA) * un) * n - r.YA * u - cross(r.YB1 * w1 - r.YB2 * w2, n);
   out.t1 = r.YB1 * uxn - r.YC11 * w1perp - r.YC12 * w2perp;
   out.t2 = -(r.YB2 * uxn) - r.YC21 * w1perp - r.YC22 * w2perp;
   return out;
@@ -790,20 +797,49 @@ struct StdMath {
   static double exp(double x) { return std::exp(x); }
 };
 
-// Pairs of one block, structure of arrays. Inputs (filled by the caller): d = x1 - x2, the
-// radii, u = v1 - v2, the spins. Outputs: n, the gap h, the beyond-contact force f on 1 and the
-// torques t1, t2 (repulsion + lubrication, what evaluate_pair has before the contact part),
-// and the repulsion energy.
+// The per-atom arrays a block reads, flat (LAMMPS's x[0], v[0], omega[0], radius).
+struct AtomArrays {
+  const double *x = nullptr, *v = nullptr, *omega = nullptr, *radius = nullptr;
+};
+
+// Pairs of one block: the two atoms of each pair (inputs, filled by the caller) and, per pair,
+// the gap h, the beyond-contact force f on atom i and the torques t1, t2 (repulsion +
+// lubrication: what evaluate_pair has before the contact part) and the repulsion energy
+// (outputs, structure of arrays). The kernel loads the atoms' data itself (gathers), so
+// filling a block costs two stores per pair.
 struct PairBlock {
   static constexpr int kSize = 64;
-  alignas(64) double dx[kSize], dy[kSize], dz[kSize], a1[kSize], a2[kSize];
-  alignas(64) double ux[kSize], uy[kSize], uz[kSize];
-  alignas(64) double w1x[kSize], w1y[kSize], w1z[kSize], w2x[kSize], w2y[kSize], w2z[kSize];
-  alignas(64) double nx[kSize], ny[kSize], nz[kSize], h[kSize];
+  alignas(64) int i[kSize], j[kSize];
+  alignas(64) double h[kSize];
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
   alignas(64) double t1x[kSize], t1y[kSize], t1z[kSize], t2x[kSize], t2y[kSize], t2z[kSize];
   alignas(64) double energy[kSize];
 };
+
+// the loops of evaluate_block have no dependences between iterations
+#if defined(__GNUC__) && !defined(__clang__)
+#define LBFS_BLOCK_LOOP _Pragma("GCC ivdep")
+#else
+#define LBFS_BLOCK_LOOP
+#endif
+
+// the inputs of pair (i, j) as evaluate_pair sees them (PairInput without meff)
+struct BlockPairInput {
+  Vec3 d, u, w1, w2;
+  double a1, a2;
+};
+LBFS_SUSP_INLINE BlockPairInput block_pair_input(const AtomArrays &at, int i, int j)
+{
+  const double *const x = at.x, *const v = at.v, *const w = at.omega;
+  BlockPairInput in;
+  in.d = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
+  in.u = {v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]};
+  in.w1 = {w[3 * i], w[3 * i + 1], w[3 * i + 2]};
+  in.w2 = {w[3 * j], w[3 * j + 1], w[3 * j + 2]};
+  in.a1 = at.radius[i];
+  in.a2 = at.radius[j];
+  return in;
+}
 
 // lubrication_gap_terms without branches, the logarithm from Math. GCC 12 does not vectorise
 // a select on a loop-invariant bool, so the form and the regularisation are template
@@ -836,7 +872,7 @@ LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms_select(const Lubricat
 }
 
 template <class Math, bool FULL, bool SHIFT>
-inline void evaluate_block_form(const PairConstants &c, PairBlock &b, int n)
+inline void evaluate_block_form(const PairConstants &c, const AtomArrays &at, PairBlock &b, int n)
 {
   const LubricationConstants lc = c.lubrication;
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -845,14 +881,15 @@ inline void evaluate_block_form(const PairConstants &c, PairBlock &b, int n)
   const double rcut = c.repulsion.enabled ? c.repulsion.cut : -inf;
   const double fr = c.repulsion.fr, lambda = c.repulsion.lambda;
   const double inv_lambda = c.inv_lambda;
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC ivdep
-#endif
+  // One loop: split into four (positions, gap functions, resistances, forces, intermediate
+  // values through L1) it was measured no faster; the gathers of the atoms' data (about a
+  // third of its time) and the multiplications bound it, not the chain latency.
+  LBFS_BLOCK_LOOP
   for (int p = 0; p < n; ++p) {
-    const Vec3 d{b.dx[p], b.dy[p], b.dz[p]};
-    const double a1 = b.a1[p], a2 = b.a2[p];
-    const double r = norm(d);
-    const Vec3 nn = (1.0 / r) * d;
+    const BlockPairInput in = block_pair_input(at, b.i[p], b.j[p]);
+    const double a1 = in.a1, a2 = in.a2;
+    const double r = norm(in.d);
+    const Vec3 nn = (1.0 / r) * in.d;
     const double h = r - a1 - a2;
     // repulsion_force_energy
     const bool rep = h < rcut;
@@ -864,14 +901,8 @@ inline void evaluate_block_form(const PairConstants &c, PairBlock &b, int n)
     const PairGeometry geo = pair_geometry(lc, a1, a2);
     const LubricationResistances res = lubrication_resistances(
         geo, lubrication_gap_terms_select<Math, FULL, SHIFT>(lc, off_below, geo.abar, h));
-    const Vec3 u{b.ux[p], b.uy[p], b.uz[p]};
-    const Vec3 w1{b.w1x[p], b.w1y[p], b.w1z[p]};
-    const Vec3 w2{b.w2x[p], b.w2y[p], b.w2z[p]};
-    const PairForces lf = lubrication_forces(res, nn, u, w1, w2);
+    const PairForces lf = lubrication_forces(res, nn, in.u, in.w1, in.w2);
     const Vec3 f1 = frep * nn + lf.f1;
-    b.nx[p] = nn.x;
-    b.ny[p] = nn.y;
-    b.nz[p] = nn.z;
     b.h[p] = h;
     b.fx[p] = f1.x;
     b.fy[p] = f1.y;
@@ -888,18 +919,19 @@ inline void evaluate_block_form(const PairConstants &c, PairBlock &b, int n)
 
 // pairs [0, n) of b, all with the constants c (only c.lubrication, c.repulsion, c.inv_lambda
 // are read). The loop has no calls and no branches that depend on the lane.
-template <class Math> inline void evaluate_block(const PairConstants &c, PairBlock &b, int n)
+template <class Math>
+inline void evaluate_block(const PairConstants &c, const AtomArrays &at, PairBlock &b, int n)
 {
   if (c.lubrication.full) {
     if (c.lubrication.shift)
-      evaluate_block_form<Math, true, true>(c, b, n);
+      evaluate_block_form<Math, true, true>(c, at, b, n);
     else
-      evaluate_block_form<Math, true, false>(c, b, n);
+      evaluate_block_form<Math, true, false>(c, at, b, n);
   } else {
     if (c.lubrication.shift)
-      evaluate_block_form<Math, false, true>(c, b, n);
+      evaluate_block_form<Math, false, true>(c, at, b, n);
     else
-      evaluate_block_form<Math, false, false>(c, b, n);
+      evaluate_block_form<Math, false, false>(c, at, b, n);
   }
 }
 
@@ -907,9 +939,9 @@ template <class Math> inline void evaluate_block(const PairConstants &c, PairBlo
 // when open, the contact part (normal, tangential, rolling) when touching. c = the pair's own
 // constants (the contact part may differ between type pairs of one block); meff as in
 // PairInput (only the restitution dashpot reads it).
-LBFS_SUSP_INLINE PairOutput complete_block_pair(const PairConstants &c, const PairBlock &b, int p,
-                                                double meff, double *history, double dt,
-                                                bool update)
+LBFS_SUSP_INLINE PairOutput complete_block_pair(const PairConstants &c, const AtomArrays &at,
+                                                const PairBlock &b, int p, double meff,
+                                                double *history, double dt, bool update)
 {
   PairOutput out;
   out.f1 = {b.fx[p], b.fy[p], b.fz[p]};
@@ -922,14 +954,13 @@ LBFS_SUSP_INLINE PairOutput complete_block_pair(const PairConstants &c, const Pa
     reset_history(c, history);
     return out;
   }
-  const double a1 = b.a1[p], a2 = b.a2[p];
-  const Vec3 n{b.nx[p], b.ny[p], b.nz[p]};
-  const Vec3 u{b.ux[p], b.uy[p], b.uz[p]};
-  const Vec3 w1{b.w1x[p], b.w1y[p], b.w1z[p]};
-  const Vec3 w2{b.w2x[p], b.w2y[p], b.w2z[p]};
-  const Vec3 vt = tangential_part(u, n) - cross(a1 * w1 + a2 * w2, n);
-  const double aeff = a1 * a2 / (a1 + a2);    // as pair_geometry computes it
-  contact_forces(c, out, -h, n, u, vt, w1, w2, a1, a2, aeff, meff, history, dt, update);
+  // n as the kernel computed it (same operations, so the same bits)
+  const BlockPairInput in = block_pair_input(at, b.i[p], b.j[p]);
+  const Vec3 n = (1.0 / norm(in.d)) * in.d;
+  const Vec3 vt = tangential_part(in.u, n) - cross(in.a1 * in.w1 + in.a2 * in.w2, n);
+  const double aeff = in.a1 * in.a2 / (in.a1 + in.a2);    // as pair_geometry computes it
+  contact_forces(c, out, -h, n, in.u, vt, in.w1, in.w2, in.a1, in.a2, aeff, meff, history, dt,
+                 update);
   return out;
 }
 

@@ -737,6 +737,13 @@ double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub
     const int nblock = 1 + (variant * 13) % PairBlock::kSize;
     PairBlock b;
     std::vector<BlockCase> cases(nblock);
+    // atoms 2p and 2p + 1 of flat per-atom arrays make pair p
+    std::vector<double> x(6 * nblock), v(6 * nblock), w(6 * nblock), rads(2 * nblock);
+    AtomArrays at;
+    at.x = x.data();
+    at.v = v.data();
+    at.omega = w.data();
+    at.radius = rads.data();
     for (int p = 0; p < nblock; ++p) {
       PairInput &in = cases[p].in;
       in.a1 = rad(rng);
@@ -749,34 +756,42 @@ double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub
       if (p % 9 == 5) h = 0.02 * (0.5 + 0.5 * uni(rng));    // repulsion range
       if (p % 9 >= 7) h = -0.01 * (1.0 + uni(rng)) - 1e-12;
       const Vec3 dir = rvec(1.0);
-      in.d = ((in.a1 + in.a2 + h) / norm(dir)) * dir;
+      const Vec3 d = ((in.a1 + in.a2 + h) / norm(dir)) * dir;
+      const Vec3 xi = rvec(10.0), xj = xi - d;
+      const int i = 2 * p, j = 2 * p + 1;
+      x[3 * i] = xi.x;
+      x[3 * i + 1] = xi.y;
+      x[3 * i + 2] = xi.z;
+      x[3 * j] = xj.x;
+      x[3 * j + 1] = xj.y;
+      x[3 * j + 2] = xj.z;
+      in.d = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
       in.v1 = rvec(1.0);
       in.v2 = rvec(1.0);
       in.w1 = rvec(2.0);
       in.w2 = rvec(2.0);
+      auto put = [](std::vector<double> &arr, int k, const Vec3 &a) {
+        arr[3 * k] = a.x;
+        arr[3 * k + 1] = a.y;
+        arr[3 * k + 2] = a.z;
+      };
+      put(v, i, in.v1);
+      put(v, j, in.v2);
+      put(w, i, in.w1);
+      put(w, j, in.w2);
+      rads[i] = in.a1;
+      rads[j] = in.a2;
       in.meff = 0.5 + 0.5 * (uni(rng) + 1.0);
       for (double &q : cases[p].hist) q = 0.01 * uni(rng);
-      b.dx[p] = in.d.x;
-      b.dy[p] = in.d.y;
-      b.dz[p] = in.d.z;
-      b.a1[p] = in.a1;
-      b.a2[p] = in.a2;
-      b.ux[p] = in.v1.x - in.v2.x;
-      b.uy[p] = in.v1.y - in.v2.y;
-      b.uz[p] = in.v1.z - in.v2.z;
-      b.w1x[p] = in.w1.x;
-      b.w1y[p] = in.w1.y;
-      b.w1z[p] = in.w1.z;
-      b.w2x[p] = in.w2.x;
-      b.w2y[p] = in.w2.y;
-      b.w2z[p] = in.w2.z;
+      b.i[p] = i;
+      b.j[p] = j;
     }
-    evaluate_block<Math>(c, b, nblock);
+    evaluate_block<Math>(c, at, b, nblock);
     for (int p = 0; p < nblock; ++p) {
       const PairInput &in = cases[p].in;
       double h_blk[PairModel::kHistory], h_ref[PairModel::kHistory];
       for (int q = 0; q < PairModel::kHistory; ++q) h_blk[q] = h_ref[q] = cases[p].hist[q];
-      const PairOutput a = complete_block_pair(c, b, p, in.meff, h_blk, 1e-3, true);
+      const PairOutput a = complete_block_pair(c, at, b, p, in.meff, h_blk, 1e-3, true);
       const PairOutput r = evaluate_pair(c, pair_geometry(c.lubrication, in.a1, in.a2), in,
                                          h_ref, 1e-3, true);
       ++npairs;
