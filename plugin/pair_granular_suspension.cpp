@@ -883,9 +883,13 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   int bjj[B];    // position in i's neighbour list (touch flag, history)
   int nb = 0, cls_of_block = -1;
 
-  // running sums on the current atom i (flushed when i changes, as eval() does at list end)
+  // running sums on the current atom i (flushed when i changes, as eval() does at list end),
+  // and i's rows of the touch flags, histories and constants
   int cur_i = -1;
   sus::Vec3 fi, ti;
+  int *touch_i = nullptr;
+  double *hist_i = nullptr;
+  const sus::PairConstants *crow_i = nullptr;
   auto flush_i = [&]() {
     if (cur_i < 0) return;
     f[3 * cur_i] += fi.x;
@@ -906,10 +910,11 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
         cur_i = i;
         fi = sus::Vec3{};
         ti = sus::Vec3{};
+        touch_i = firsttouch[i];
+        hist_i = firsthistory[i];
+        crow_i = &consts[type[i] * ntp1];
       }
-      const sus::PairConstants &c = consts[type[i] * ntp1 + type[j]];
-      double *const hist = &firsthistory[i][nh * jj];
-      int &touch = firsttouch[i][jj];
+      int &touch = touch_i[jj];
       sus::PairOutput o;
       if (b.h[p] >= 0.0) {
         // open: what complete_block_pair does, but the history is only zeroed when the pair
@@ -918,8 +923,10 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
         o.t1 = {b.t1x[p], b.t1y[p], b.t1z[p]};
         o.t2 = {b.t2x[p], b.t2y[p], b.t2z[p]};
         o.energy = b.energy[p];
-        reset_if_touching(c, touch, hist);
+        if (touch) reset_if_touching(crow_i[type[j]], touch, &hist_i[nh * jj]);
       } else {
+        const sus::PairConstants &c = crow_i[type[j]];
+        double *const hist = &hist_i[nh * jj];
         // the effective mass only enters the restitution dashpot
         const double meff = (c.normal.damping == sus::DampingModel::Restitution)
             ? rmass[i] * rmass[j] / (rmass[i] + rmass[j])
