@@ -64,6 +64,12 @@ void Block::enable_node_force()
   if (node_force.empty()) node_force.assign(3 * n_, 0.0);
 }
 
+void Block::enable_direct_forcing()
+{
+  if (df_coef.empty()) df_coef.assign(4 * n_, 0.0);
+  if (df_moments.empty()) df_moments.assign(4 * n_, 0.0);
+}
+
 void Block::enable_moving_solids()
 {
   if (solid_velocity.empty()) solid_velocity.assign(3 * n_, 0.0);

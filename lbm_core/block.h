@@ -82,12 +82,19 @@ class Block {
   std::vector<double> node_force;      // 3 x ncells, empty until enabled
   std::vector<double> solid_velocity;  // 3 x ncells, empty until enabled
   std::vector<double> solid_force;     // 3 x ncells, empty until enabled
+  // Direct forcing, applied inside the stream-collide kernel (particles_direct_forcing.h):
+  // df_coef 4 x ncells, A = sum of node weights w and B = sum of w u_p over the particles
+  // covering the node (0 elsewhere); df_moments 4 x ncells, written by the kernel where A != 0:
+  // rho and the velocity u_f the collision would see without the particles. Empty until enabled.
+  std::vector<double> df_coef;
+  std::vector<double> df_moments;
 
   std::uint8_t type(std::size_t n) const { return static_cast<std::uint8_t>(flags[n] & 0xFF); }
   void set_type(std::size_t n, std::uint8_t t) { flags[n] = t; }
 
   void enable_node_force();
   void enable_moving_solids();
+  void enable_direct_forcing();
 
   // Raw description of a field for the halo exchange.
   struct FieldView {

@@ -153,6 +153,11 @@ void Fluid::enable_node_force()
   has_node_force_ = true;
 }
 
+void Fluid::enable_direct_forcing()
+{
+  for (Block &b : blocks()) b.enable_direct_forcing();
+}
+
 void Fluid::clear_node_force()
 {
   for (Block &b : blocks()) std::fill(b.node_force.begin(), b.node_force.end(), 0.0);
@@ -193,6 +198,9 @@ CellSample Fluid::sample(const Block &b, std::size_t c) const
     // The stored PDFs are post-collision: their momentum is rho u + F/2.
     double F = params_.rho0 * params_.gravity[d] * wf;
     if (!b.node_force.empty()) F += b.node_force[d * n + c];
+    // Direct forcing's reaction of the last step, as the kernel applied it.
+    if (!b.df_coef.empty() && b.df_coef[c] != 0.0)
+      F -= b.df_moments[c] * (b.df_coef[c] * b.df_moments[(1 + d) * n + c] - b.df_coef[(1 + d) * n + c]);
     s.u[d] = (j[d] - 0.5 * F) / r;
   }
   return s;

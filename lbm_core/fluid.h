@@ -80,6 +80,8 @@ class Fluid {
   void enable_node_force();
   bool has_node_force() const { return has_node_force_; }
   void clear_node_force();
+  // Direct forcing inside the kernel: allocates Block::df_coef / df_moments.
+  void enable_direct_forcing();
   // Moving bounce-back solids: allocates Block::solid_velocity / solid_force.
   void enable_moving_solids();
   bool has_moving_solids() const { return has_moving_solids_; }

@@ -93,11 +93,33 @@ inline void load_lanes(V &v, const double *p, int len)
 }
 inline void store_lanes(double *p, const V &v, int len)
 {
+  if (len == kW8) {
+    __builtin_memcpy(p, &v, sizeof(V));
+    return;
+  }
   for (int l = 0; l < len; ++l) p[l] = v[l];
 }
 
 // Whole row of cells whose 3x3 neighbour rows are all plain liquid: no branches per link.
-template <bool kNodeForce>
+// Direct forcing of one cell (or kW8 lanes) inside the collision: with A = sum of the node
+// weights and B = sum of w u_p of the particles covering it (Block::df_coef), u_f the velocity
+// of the collision without the particles, the particles get w rho (u_f - u_p) each and the fluid
+// the reaction -rho (A u_f - B) (particles_direct_forcing.h). Writes rho, u_f to df_moments.
+// Lanes with A = 0 get a reaction of exactly -0, so their force is unchanged bit for bit.
+template <class T>
+inline void direct_forcing(T rho, T jx, T jy, T jz, T &fx, T &fy, T &fz, T A, T bx, T by, T bz, T mom[4])
+{
+  const T ufx = (jx + 0.5 * fx) / rho, ufy = (jy + 0.5 * fy) / rho, ufz = (jz + 0.5 * fz) / rho;
+  mom[0] = rho;
+  mom[1] = ufx;
+  mom[2] = ufy;
+  mom[3] = ufz;
+  fx -= rho * (A * ufx - bx);
+  fy -= rho * (A * ufy - by);
+  fz -= rho * (A * ufz - bz);
+}
+
+template <bool kNodeForce, bool kDF>
 void fast_row(const Block &b, const double *a, double *out, std::size_t base, int nx,
               const KernelParams &p, const double *nf, double &mass, double &umax2)
 {
@@ -111,6 +133,8 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   const double *nfx = kNodeForce ? nf + base : nullptr;
   const double *nfy = kNodeForce ? nf + n + base : nullptr;
   const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
+  const double *dfc = kDF ? b.df_coef.data() + base : nullptr;
+  double *dfm = kDF ? const_cast<double *>(b.df_moments.data()) + base : nullptr;
   double m = 0.0, um = 0.0;
   // Explicit SIMD: the 19 PDFs of kW8 cells stay in registers (GCC's own vectorisation of a
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
@@ -155,6 +179,18 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
       fx += t[0];
       fy += t[1];
       fz += t[2];
+    }
+    if (kDF) {
+      V A = V{} + 0.0;
+      load_lanes(A, dfc + x0, len);
+      bool any = false;
+      for (int l = 0; l < kW8; ++l) any = any || A[l] != 0.0;
+      if (any) {    // most vectors hold no particle node: skip the other 7 streams
+        V B[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0}, mom[4];
+        for (int d = 0; d < 3; ++d) load_lanes(B[d], dfc + (1 + d) * n + x0, len);
+        direct_forcing(rho, jx, jy, jz, fx, fy, fz, A, B[0], B[1], B[2], mom);
+        for (int d = 0; d < 4; ++d) store_lanes(dfm + d * n + x0, mom[d], len);
+      }
     }
     const V inv = 1.0 / rho;
     const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
@@ -453,6 +489,12 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   double F[3] = {p.force[0] * wf, p.force[1] * wf, p.force[2] * wf};
   if (!b.node_force.empty())
     for (int d = 0; d < 3; ++d) F[d] += b.node_force[d * n + c];
+  if (!b.df_coef.empty() && b.df_coef[c] != 0.0) {
+    double mom[4];
+    direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], b.df_coef[c], b.df_coef[n + c],
+                   b.df_coef[2 * n + c], b.df_coef[3 * n + c], mom);
+    for (int d = 0; d < 4; ++d) b.df_moments[d * n + c] = mom[d];
+  }
   const double inv = 1.0 / rho;
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,
                uz = (j[2] + 0.5 * F[2]) * inv;
@@ -528,6 +570,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     row_gas[r] = gas;
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
+  const bool df = !b.df_coef.empty();
 
   KernelStats total;
   double lm = 0.0, im = 0.0, um = 0.0, ff[18] = {}, of[3] = {};
@@ -545,10 +588,16 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
       const std::size_t base = b.index(0, y, z);
       auto run_fast = [&](int x0, int len) {
         double m = 0.0, u2 = 0.0;
-        if (nf)
-          fast_row<true>(b, a, out, base + x0, len, p, nf, m, u2);
-        else
-          fast_row<false>(b, a, out, base + x0, len, p, nullptr, m, u2);
+        if (df) {
+          if (nf)
+            fast_row<true, true>(b, a, out, base + x0, len, p, nf, m, u2);
+          else
+            fast_row<false, true>(b, a, out, base + x0, len, p, nullptr, m, u2);
+        } else if (nf) {
+          fast_row<true, false>(b, a, out, base + x0, len, p, nf, m, u2);
+        } else {
+          fast_row<false, false>(b, a, out, base + x0, len, p, nullptr, m, u2);
+        }
         lm += m;
         um = std::max(um, u2);
         if (!std::isfinite(m) || !std::isfinite(u2)) bad = true;

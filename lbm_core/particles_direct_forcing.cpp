@@ -15,7 +15,7 @@ using particles::cross;
 
 DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(options)
 {
-  fluid.enable_node_force();
+  fluid.enable_direct_forcing();
   nblocks_ = fluid.blocks().size();
 }
 
@@ -34,6 +34,14 @@ void DirectForcing::set_particles(const SphereState *p, std::size_t n)
   outside_.assign(n, 0);
 }
 
+const std::vector<SphereLoad> &DirectForcing::loads() const
+{
+  if (pending_)
+    throw Error("lbfs::DirectForcing::loads: before_stream ran without after_stream (set both "
+                "StepHooks: the loads are summed after the kernel applied the forcing)");
+  return loads_;
+}
+
 void DirectForcing::before_stream(Fluid &fluid)
 {
   std::vector<Block> &blocks = fluid.blocks();
@@ -50,7 +58,7 @@ void DirectForcing::before_stream(Fluid &fluid)
 #pragma omp parallel for schedule(dynamic, 8) reduction(+ : nl, ni, ns)
   for (long long k = 0; k < npl; ++k) {
     DirectForcingStats st;
-    gather_particle(fluid, static_cast<std::size_t>(k), st);
+    list_particle(fluid, static_cast<std::size_t>(k), st);
     nl += st.nodes_liquid;
     ni += st.nodes_interface;
     ns += st.nodes_skipped;
@@ -58,32 +66,31 @@ void DirectForcing::before_stream(Fluid &fluid)
   stats_.nodes_liquid = nl;
   stats_.nodes_interface = ni;
   stats_.nodes_skipped = ns;
-  // Scatter the reaction (after every node was gathered: the gather reads no node force, but the
-  // order keeps this stage free of read/write overlaps).
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) scatter_block(blocks[bi], bi);
   for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
+  pending_ = true;
 }
 
-// Nodes of particle k on every block: entries (this call's lists_), load and outside flag. Only
-// touches data of particle k, so particles run in parallel; the sums run in the fixed order
-// block, image, z, y, x, and per node over the directions 0..18.
-void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st)
+void DirectForcing::after_stream(Fluid &fluid)
+{
+  const long long npl = static_cast<long long>(parts_.size());
+#pragma omp parallel for schedule(dynamic, 8)
+  for (long long k = 0; k < npl; ++k) sum_loads(fluid, static_cast<std::size_t>(k));
+  pending_ = false;
+}
+
+// Nodes of particle k on every block (this call's lists_) and its outside flag. Only touches
+// data of particle k, so particles run in parallel. Reads flags and fill, after the moving
+// solids were re-voxelised: the types the kernel will see.
+void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st)
 {
   std::vector<Block> &blocks = fluid.blocks();
-  const FluidParams &fp = fluid.params();
-  const double g[3] = {fp.rho0 * fp.gravity[0], fp.rho0 * fp.gravity[1], fp.rho0 * fp.gravity[2]};
-  const double rho_gas = fp.rho_gas;
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
   const double r2 = p.radius * p.radius;
-  SphereLoad &load = loads_[k];
-  load = SphereLoad{};
   unsigned char outside = 0;
-  constexpr int kChunk = 32;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
-    const std::size_t n = b.ncells();
-    const double *a = b.pdf();
     const Int3 e = b.extent(), o = b.offset();
     NodeList &list = lists_[bi * np + k];
     list.e.clear();
@@ -93,139 +100,26 @@ void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingSt
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y) {
           const double ry = y + o.y - cen[1], rz = z + o.z - cen[2];
-          auto inside = [&](int x) {
+          for (int x = lo[0]; x <= hi[0]; ++x) {
             const double rx = x + o.x - cen[0];
-            return rx * rx + ry * ry + rz * rz < r2;    // same expression as the voxelisation
-          };
-          int xa = lo[0], xb = hi[0];
-          while (xa <= xb && !inside(xa)) ++xa;
-          while (xb >= xa && !inside(xb)) --xb;
-          if (xa > xb) continue;
-          // The PDFs were last written by the kernel's streaming stores (not in cache) and a
-          // row of a small sphere is too short for the hardware prefetcher: fetch the next
-          // row's 19 source rows while this one is summed.
-          {
-            const int yn = y < hi[1] ? y + 1 : lo[1], zn = y < hi[1] ? z : z + 1;
-            if (zn <= hi[2]) {
-              const std::size_t cn = b.index(xa, yn, zn);
-              for (int i = 0; i < kQ; ++i) {
-                const double *pr = a + i * n + (cn - b.neighbour_offset(i));
-                __builtin_prefetch(pr);
-                __builtin_prefetch(pr + (xb - xa));
-              }
+            if (!(rx * rx + ry * ry + rz * rz < r2)) continue;    // same expression as the voxelisation
+            const std::size_t c = b.index(x, y, z);
+            const std::uint8_t t = b.type(c);
+            double w = 1.0;
+            if (t == kLiquid) {
+              ++st.nodes_liquid;
+            } else if (t == kInterface) {
+              w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+              ++st.nodes_interface;
+              outside = 1;
+            } else {
+              ++st.nodes_skipped;
+              outside = 1;
+              continue;
             }
-          }
-          for (int x0 = xa; x0 <= xb; x0 += kChunk) {
-            const int len = std::min(kChunk, xb - x0 + 1);
-            const std::size_t c0 = b.index(x0, y, z);
-            // Pre-collision moments of the coming step: pull the post-collision PDFs as
-            // stream_collide will: links from gas reconstructed exactly as the kernel does
-            // (f_i^eq + f_ib^eq at rho_G and the cell's post-collision velocity, minus the
-            // outgoing PDF), links from solids approximated by bounce-back. A bounce-back
-            // guess for the gas links of an interface node mispredicts u_f, so the forcing is
-            // not dead-beat there and a node at a trapped gas pocket grew unstable.
-            double rho[kChunk], jx[kChunk], jy[kChunk], jz[kChunk];
-            // Fast path: every source cell of the chunk (its 3 x 3 neighbour rows, one cell
-            // beyond each end) is fluid, so each node is a plain sum of 19 pulled PDFs. Summed
-            // direction by direction over the chunk (vectorised), each node in the order 0..18
-            // as below (terms with c = 0 dropped: adding 0 * v is exact), so bitwise the same.
-            bool all_fluid = true;
-            for (int dz = -1; dz <= 1 && all_fluid; ++dz)
-              for (int dy = -1; dy <= 1; ++dy) {
-                const std::uint16_t *fr = b.flags.data() + b.index(x0 - 1, y + dy, z + dz);
-                unsigned bad = 0;
-                for (int q = 0; q < len + 2; ++q) bad |= static_cast<unsigned>((fr[q] & 0xFF) - kLiquid) > 1u;
-                if (bad) {
-                  all_fluid = false;
-                  break;
-                }
-              }
-            if (all_fluid) {
-              for (int q = 0; q < len; ++q) rho[q] = jx[q] = jy[q] = jz[q] = 0.0;
-#pragma GCC unroll 19
-              for (int i = 0; i < kQ; ++i) {
-                const double *src = a + i * n + (c0 - b.neighbour_offset(i));
-                for (int q = 0; q < len; ++q) rho[q] += src[q];
-                if (kCx[i]) for (int q = 0; q < len; ++q) jx[q] += kCx[i] > 0 ? src[q] : -src[q];
-                if (kCy[i]) for (int q = 0; q < len; ++q) jy[q] += kCy[i] > 0 ? src[q] : -src[q];
-                if (kCz[i]) for (int q = 0; q < len; ++q) jz[q] += kCz[i] > 0 ? src[q] : -src[q];
-              }
-            }
-            for (int q = 0; q < len && !all_fluid; ++q) {
-              const std::size_t c = c0 + q;
-              double sr = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
-              bool have_old = false;
-              double uo[3] = {0.0, 0.0, 0.0};
-              for (int i = 0; i < kQ; ++i) {
-                const std::size_t src = c - b.neighbour_offset(i);
-                const std::uint8_t ts = b.type(src);
-                const int io = opposite(i);
-                double v;
-                if (is_fluid(ts)) {
-                  v = a[i * n + src];
-                } else if (ts == kGas) {
-                  if (!have_old) {    // same operands and order as the kernel's old_state()
-                    double r0 = 0.0, j0[3] = {0.0, 0.0, 0.0};
-                    for (int m = 0; m < kQ; ++m) {
-                      const double fm = a[m * n + c];
-                      r0 += fm;
-                      j0[0] += kCx[m] * fm;
-                      j0[1] += kCy[m] * fm;
-                      j0[2] += kCz[m] * fm;
-                    }
-                    for (int d = 0; d < 3; ++d) uo[d] = r0 > 0.0 ? j0[d] / r0 : 0.0;
-                    have_old = true;
-                  }
-                  v = feq(i, rho_gas, uo[0], uo[1], uo[2]) + feq(io, rho_gas, uo[0], uo[1], uo[2]) -
-                      a[io * n + c];
-                } else {
-                  v = a[io * n + c];
-                }
-                sr += v;
-                sx += kCx[i] * v;
-                sy += kCy[i] * v;
-                sz += kCz[i] * v;
-              }
-              rho[q] = sr;
-              jx[q] = sx;
-              jy[q] = sy;
-              jz[q] = sz;
-            }
-            for (int q = 0; q < len; ++q) {
-              const int x = x0 + q;
-              if (!inside(x)) continue;
-              const std::size_t c = c0 + q;
-              const std::uint8_t t = b.type(c);
-              double w = 1.0;
-              if (t == kLiquid) {
-                ++st.nodes_liquid;
-              } else if (t == kInterface) {
-                w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
-                ++st.nodes_interface;
-                outside = 1;
-              } else {
-                ++st.nodes_skipped;
-                outside = 1;
-                continue;
-              }
-              const double r[3] = {x + o.x - cen[0], ry, rz};
-              const double j[3] = {jx[q], jy[q], jz[q]};
-              const double wg = t == kInterface ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
-              double wr[3];
-              cross(p.omega, r, wr);
-              Entry en{c, {0, 0, 0}};
-              for (int d = 0; d < 3; ++d) {
-                const double uf = (j[d] + 0.5 * g[d] * wg) / rho[q];    // u of the collision, no DF
-                en.f[d] = w * rho[q] * (uf - p.v[d] - wr[d]);
-                load.force[d] += en.f[d];
-              }
-              double tq[3];
-              cross(r, en.f, tq);
-              for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
-              list.e.push_back(en);
-              list.cmin = std::min(list.cmin, c);
-              list.cmax = std::max(list.cmax, c);
-            }
+            list.e.push_back(Entry{c, w, {rx, ry, rz}});
+            list.cmin = std::min(list.cmin, c);
+            list.cmax = std::max(list.cmax, c);
           }
         }
     });
@@ -233,15 +127,15 @@ void DirectForcing::gather_particle(Fluid &fluid, std::size_t k, DirectForcingSt
   outside_[k] = outside;
 }
 
-// node_force of block bi: remove last call's contribution (owns_node_force), add this call's.
-// Threads own disjoint ranges of cell indices and walk all particles in index order, so every
-// cell receives its contributions in particle order whatever the number of threads.
+// df_coef of block bi: clear last call's nodes, add this call's A = w and B = w u_p. Threads own
+// disjoint ranges of cell indices and walk all particles in index order, so every cell receives
+// its contributions in particle order whatever the number of threads.
 void DirectForcing::scatter_block(Block &b, std::size_t bi)
 {
   const std::size_t n = b.ncells();
-  double *nf = b.node_force.data();
+  double *A = b.df_coef.data();
   const std::size_t np = parts_.size();
-#pragma omp parallel
+#pragma omp parallel if (n > kOmpMinCells)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
@@ -256,16 +150,47 @@ void DirectForcing::scatter_block(Block &b, std::size_t bi)
           if (en.cell >= clo && en.cell < chi) op(en);
       }
     };
-    if (opt_.owns_node_force && old_n_ > 0)
-      for (std::size_t k = 0; k < old_n_; ++k)
-        visit(old_[bi * old_n_ + k], [&](const Entry &en) {
-          for (int d = 0; d < 3; ++d) nf[d * n + en.cell] = 0.0;
-        });
-    for (std::size_t k = 0; k < np; ++k)
-      visit(lists_[bi * np + k], [&](const Entry &en) {
-        for (int d = 0; d < 3; ++d) nf[d * n + en.cell] -= en.f[d];
+    for (std::size_t k = 0; k < old_n_; ++k)
+      visit(old_[bi * old_n_ + k], [&](const Entry &en) {
+        for (int d = 0; d < 4; ++d) A[d * n + en.cell] = 0.0;
       });
+    for (std::size_t k = 0; k < np; ++k) {
+      const SphereState &p = parts_[k];
+      visit(lists_[bi * np + k], [&](const Entry &en) {
+        double wr[3];
+        cross(p.omega, en.r, wr);
+        A[en.cell] += en.w;
+        for (int d = 0; d < 3; ++d) A[(1 + d) * n + en.cell] += en.w * (p.v[d] + wr[d]);
+      });
+    }
   }
+}
+
+// Force and torque on particle k from the moments the kernel stored at its nodes: each node
+// gives w rho (u_f - u_p), summed in the listing order.
+void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
+{
+  const std::vector<Block> &blocks = fluid.blocks();
+  const std::size_t np = parts_.size();
+  const SphereState &p = parts_[k];
+  SphereLoad load;
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Block &b = blocks[bi];
+    const std::size_t n = b.ncells();
+    const double *M = b.df_moments.data();
+    for (const Entry &en : lists_[bi * np + k].e) {
+      const double rho = M[en.cell];
+      double wr[3], f[3], tq[3];
+      cross(p.omega, en.r, wr);
+      for (int d = 0; d < 3; ++d) {
+        f[d] = en.w * rho * (M[(1 + d) * n + en.cell] - (p.v[d] + wr[d]));
+        load.force[d] += f[d];
+      }
+      cross(en.r, f, tq);
+      for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
+    }
+  }
+  loads_[k] = load;
 }
 
 }    // namespace lbfs

@@ -12,22 +12,31 @@
 // Particles with at least one skipped or interface node are flagged (outside_liquid()) and
 // counted in stats().particles_outside_liquid, so the caller can report them.
 //
-// u_f is the velocity the coming collision would see without the particle: the node's
-// pre-collision moments, pulled from the neighbours' post-collision PDFs exactly as stream_collide
-// will pull them (links from solid or gas approximated by bounce-back), plus the gravity F/2
-// shift. The collision then sees (u_f + u_p)/2 and the node's post-collision momentum is
-// rho u_p (dead-beat for every mode). Using instead the previous step's post-collision velocity
+// u_f is the velocity the collision would see without the particles: the node's pre-collision
+// moments and external force as the stream-collide kernel itself pulls them (gas links
+// reconstructed, solid links bounced back, gravity and node_force F/2 shift). The coupling is
+// therefore applied inside the kernel, in the same sweep that computes those moments:
+//   before_stream  lists the nodes of every particle and writes per node A = sum of w and
+//                  B = sum of w u_p(r) over the particles covering it (Block::df_coef);
+//   the kernel     computes u_f, adds the reaction -rho (A u_f - B) through the Guo term and
+//                  stores rho and u_f (Block::df_moments);
+//   after_stream   sums each particle's w rho (u_f - u_p) and torques from those moments.
+// The collision then sees (u_f + u_p)/2 at a node of one particle, and the node's post-collision
+// momentum is rho u_p (dead-beat for every mode). Using instead the previous step's velocity
 // (one step lag) is unstable: a streaming mode that reverses momentum grows by ~-2 per step
-// (measured: a fixed sphere blew up within 20 steps).
+// (measured: a fixed sphere blew up within 20 steps). Doing it in the kernel reads the node's
+// PDFs once (a separate gather pass re-read 19 PDF rows per node from memory: 40 % of the
+// coupled benchmark) and needs no copy of the kernel's link rules here.
 //
-// Threads (OpenMP): the nodes are gathered in parallel over particles, each particle's nodes
-// summed by one thread in a fixed order, so loads() are bitwise the same for every thread
-// count; the reaction is scattered in parallel over disjoint slabs of cells, each cell's
-// contributions added in particle order (overlapping particles included), so node_force is
-// bitwise independent of the thread count too.
+// Threads (OpenMP): nodes are listed in parallel over particles; A and B are written in
+// parallel over disjoint slabs of cells, each cell's contributions added in particle order
+// (overlapping particles included); loads are summed per particle by one thread in a fixed
+// order (block, image, z, y, x). Results are bitwise independent of the thread count.
 //
-// Use as StepHooks::before_stream (after MovingSpheres::before_stream when both are used).
-// Only interior nodes of each block contribute, so the caller sums loads() over processes.
+// Use before_stream as StepHooks::before_stream (after MovingSpheres::before_stream when both
+// are used: it changes cell types) and after_stream as StepHooks::after_stream; loads() are
+// those of the last completed step. Only interior nodes of each block contribute, so the
+// caller sums loads() over processes.
 
 #include "fluid.h"
 #include "particles_types.h"
@@ -39,9 +48,6 @@ namespace lbfs {
 
 struct DirectForcingOptions {
   bool weight_interface_by_fill = true;    // false: interface nodes weigh 1 like liquid
-  // true: this stage owns Block::node_force; each call removes its previous contribution from
-  // the nodes it wrote and writes the new one. false: it only adds (the caller clears).
-  bool owns_node_force = true;
 };
 
 struct DirectForcingStats {
@@ -52,21 +58,25 @@ struct DirectForcingStats {
 
 class DirectForcing {
  public:
-  // Enables Block::node_force on the fluid.
+  // Enables Block::df_coef / df_moments on the fluid. One DirectForcing per fluid: it owns
+  // df_coef (each call clears the nodes of its previous call).
   explicit DirectForcing(Fluid &fluid, DirectForcingOptions options = {});
 
   void set_particles(const SphereState *p, std::size_t n);    // copied
   void set_particles(const std::vector<SphereState> &p) { set_particles(p.data(), p.size()); }
   void before_stream(Fluid &fluid);
+  void after_stream(Fluid &fluid);
 
-  const std::vector<SphereLoad> &loads() const { return loads_; }
+  // Loads of the last step; throws if before_stream ran without its after_stream.
+  const std::vector<SphereLoad> &loads() const;
   const std::vector<unsigned char> &outside_liquid() const { return outside_; }
   const DirectForcingStats &stats() const { return stats_; }
 
  private:
   struct Entry {
     std::size_t cell;
-    double f[3];    // force on the particle (the fluid gets minus this)
+    double w;       // node weight (1 in liquid, the fill level in interface cells)
+    double r[3];    // node position relative to the particle centre
   };
   // The nodes of one particle on one block, in visiting order (image, z, y, x), and the range
   // of their cell indices (for the slab-parallel scatter).
@@ -74,8 +84,9 @@ class DirectForcing {
     std::vector<Entry> e;
     std::size_t cmin = 0, cmax = 0;
   };
-  void gather_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st);
+  void list_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st);
   void scatter_block(Block &b, std::size_t bi);
+  void sum_loads(Fluid &fluid, std::size_t k);
 
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
@@ -85,6 +96,7 @@ class DirectForcing {
   // (old_n_ particles), whose node forces this call removes. Capacities are kept between calls.
   std::vector<NodeList> lists_, old_;
   std::size_t old_n_ = 0, last_n_ = 0, nblocks_ = 0;
+  bool pending_ = false;    // before_stream done, after_stream not yet
   DirectForcingStats stats_;
 };
 

@@ -609,6 +609,10 @@ void FixLBFSFreeSurface::build_lattice()
       if (pm->impactor) pm->impactor->before_stream(f); // first: it changes cell types
       if (pm->suspension) pm->suspension->before_stream(f);
     };
+    // Direct forcing acts inside the kernel; its particle loads are summed right after it.
+    hooks.after_stream = [pm](lbfs::Fluid &f) {
+      if (pm->suspension) pm->suspension->after_stream(f);
+    };
     m.stepper =
         std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{}, hooks);
   } catch (lbfs::Error &e) {

@@ -161,6 +161,12 @@ void run(const Config &cfg, int threads)
     t_bb += std::chrono::duration<double>(t1 - t0).count();
     t_df += seconds_since(t1);
   };
+  // The forcing itself runs inside the kernel (counted as fluid step); after_stream sums loads.
+  hooks.after_stream = [&](Fluid &f) {
+    const auto t0 = Clock::now();
+    suspension.after_stream(f);
+    t_df += seconds_since(t0);
+  };
   FreeSurfaceStepper st(*fluid, {}, hooks);
   std::printf("  tank %dx%dx%d (%.2f M cells), liquid below z = %d, %d spheres a = %.0f/%.0f (phi = %.3f of the "
               "liquid, centres z <= %.1f), impactor a = %.0f at %.3f cells/step; set-up %.1f s\n",

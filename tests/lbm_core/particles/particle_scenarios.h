@@ -98,6 +98,7 @@ inline DragResult stokes_drag(int l, double a, bool direct, double tau = 1.2, do
     df = std::make_unique<DirectForcing>(*fluid);
     df->set_particles(s);
     hooks.before_stream = [&](Fluid &f) { df->before_stream(f); };
+    hooks.after_stream = [&](Fluid &f) { df->after_stream(f); };
   } else {
     bb = std::make_unique<MovingSpheres>(*fluid);
     bb->set_spheres(s);

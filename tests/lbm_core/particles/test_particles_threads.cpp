@@ -14,7 +14,7 @@ namespace {
 
 struct RunResult {
   std::vector<SphereLoad> df, bb;
-  std::vector<double> node_force;
+  std::vector<double> node_force;    // df_coef, then the interior PDFs
   DirectForcingStats stats;
 };
 
@@ -53,6 +53,7 @@ RunResult run_with_threads(int threads)
     bb.before_stream(f);
     df.before_stream(f);
   };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
   FreeSurfaceStepper st(*fluid, {}, h);
   for (int step = 0; step < 6; ++step) {
     imp.x[2] += imp.v[2];
@@ -61,7 +62,15 @@ RunResult run_with_threads(int threads)
     st.step();
   }
   RunResult r{df.loads(), bb.loads(), {}, df.stats()};
-  for (const Block &b : fluid->blocks()) r.node_force.insert(r.node_force.end(), b.node_force.begin(), b.node_force.end());
+  // The fluid state the forcing produced: direct-forcing coefficients and every interior PDF.
+  for (const Block &b : fluid->blocks()) {
+    r.node_force.insert(r.node_force.end(), b.df_coef.begin(), b.df_coef.end());
+    const Int3 e = b.extent();
+    for (int z = 0; z < e.z; ++z)
+      for (int y = 0; y < e.y; ++y)
+        for (int x = 0; x < e.x; ++x)
+          for (int i = 0; i < d3q19::kQ; ++i) r.node_force.push_back(b.f(i, b.index(x, y, z)));
+  }
   omp_set_num_threads(1);
   return r;
 }

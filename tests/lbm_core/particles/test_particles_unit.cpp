@@ -164,6 +164,7 @@ TEST(ParticlesUnit, DirectForcingNewtonThirdLaw)
   df.set_particles(s);
   StepHooks h;
   h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
   LiquidStepper st(*fluid, h);
   auto momentum = [&]() {
     std::array<double, 3> m{0, 0, 0};
@@ -198,6 +199,69 @@ TEST(ParticlesUnit, DirectForcingNewtonThirdLaw)
   EXPECT_EQ(df.stats().nodes_skipped, 0);
 }
 
+// Direct forcing is dead-beat at every node, next to a moving bounce-back solid included: the
+// reaction uses the moments the collision itself sees (Ladd term of the moving links, gravity
+// shift), so a node of one particle (w = 1) leaves the collision with momentum rho u_p + F/2
+// (Guo: j* = j + F). A guess of u_f that ignored the Ladd term (the former separate gather)
+// misses by ~6 w rho (c . u_w) per moving link.
+TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
+{
+  FluidParams p;
+  p.tau = 0.7;
+  p.gravity = {0.0, 0.0, -2e-5};
+  auto fluid = Fluid::make_local(box(10, 10, 12, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  fluid->enable_moving_solids();
+  const double uw[3] = {0.02, -0.01, 0.015};
+  for (Block &b : fluid->blocks())
+    for (std::size_t n = 0; n < b.ncells(); ++n)
+      for (int d = 0; d < 3; ++d) b.solid_velocity[d * b.ncells() + n] = uw[d];
+  fluid->initialize([](Int3 g) {
+    CellInit c;
+    c.type = g.z == 3 ? kMovingSolid : kLiquid;    // a moving plate under the particle
+    c.u = {0.01 * std::sin(0.6 * g.x), 0.004, -0.003 * std::cos(0.5 * g.y)};
+    return c;
+  });
+  SphereState sp = sphere_at(4.7, 5.2, 5.6, 2.2);    // its lowest nodes sit right on the plate
+  sp.v[0] = -0.01;
+  sp.omega[2] = 0.004;
+  DirectForcing df(*fluid);
+  df.set_particles(&sp, 1);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
+  LiquidStepper st(*fluid, h);
+  st.step();
+  const Block &b = fluid->blocks()[0];
+  const std::size_t n = b.ncells();
+  int nodes = 0, on_plate = 0;
+  double worst = 0.0;
+  const Int3 e = b.extent();
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y)
+      for (int x = 0; x < e.x; ++x) {
+        const std::size_t c = b.index(x, y, z);
+        if (b.df_coef[c] == 0.0) continue;
+        ++nodes;
+        on_plate += z == 4;
+        const double r[3] = {x - sp.x[0], y - sp.x[1], z - sp.x[2]};
+        const double up[3] = {sp.v[0] - sp.omega[2] * r[1], sp.v[1] + sp.omega[2] * r[0], sp.v[2]};
+        const double rho = b.df_moments[c];
+        double j[3] = {0, 0, 0};
+        for (int i = 0; i < d3q19::kQ; ++i) {
+          j[0] += d3q19::kCx[i] * b.f(i, c);
+          j[1] += d3q19::kCy[i] * b.f(i, c);
+          j[2] += d3q19::kCz[i] * b.f(i, c);
+        }
+        for (int d = 0; d < 3; ++d)
+          worst = std::max(worst, std::abs(j[d] - (rho * up[d] + 0.5 * p.rho0 * p.gravity[d])));
+      }
+  (void)n;
+  std::printf("[ measured ] dead-beat forcing: %d nodes (%d next to the moving plate), max |j* - rho u_p - F/2| %.2e\n",
+              nodes, on_plate, worst);
+  EXPECT_GT(on_plate, 5);
+  EXPECT_LT(worst, 1e-15);    // round-off of O(1e-2) momenta
+}
+
 // Direct forcing near the surface: gas nodes are skipped, interface nodes weighted by fill and
 // the particle is flagged.
 TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
@@ -214,7 +278,13 @@ TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
   std::vector<SphereState> s{sphere_at(6.0, 6.0, 6.0, 1.5), sphere_at(6.0, 6.0, 2.0, 1.5)};
   DirectForcing df(*fluid);
   df.set_particles(s);
-  df.before_stream(*fluid);
+  // One step: the forcing acts in the kernel, the loads are summed after it (after_stream).
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  FreeSurfaceStepper st(*fluid, {}, h);
+  st.step();
+  EXPECT_THROW(df.loads(), Error);    // no after_stream hook: the loads are not summed
+  df.after_stream(*fluid);
   // Nodes |r| < 1.5 around (6,6,6): 19 nodes (offsets with r^2 <= 2): 5 in z=5 (liquid),
   // 9 in z=6 (interface, fill 1/2), 5 in z=7 (gas).
   EXPECT_EQ(df.outside_liquid()[0], 1);
