@@ -23,7 +23,17 @@ StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp)
 {
   HaloExchange &halo = fluid.halo();
   if (fluid.has_moving_solids())
-    for (Block &b : fluid.blocks()) std::fill(b.solid_force.begin(), b.solid_force.end(), 0.0);
+    // The kernel adds only to moving-solid cells (ghosts included): zero those, not the
+    // whole 3 x ncells field (a 170 MB memset per step on a 192^3 lattice).
+    for (Block &b : fluid.blocks()) {
+      const std::size_t n = b.ncells();
+      double *sf = b.solid_force.data();
+      const long long nn = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) if (n > kOmpMinCells)
+      for (long long c = 0; c < nn; ++c)
+        if (is_moving_solid(b.type(static_cast<std::size_t>(c))))
+          for (int d = 0; d < 3; ++d) sf[d * n + static_cast<std::size_t>(c)] = 0.0;
+    }
   KernelStats ks;
   for (Block &b : fluid.blocks()) ks.add(stream_collide(b, kp));
   for (Block &b : fluid.blocks()) b.swap_pdf();
