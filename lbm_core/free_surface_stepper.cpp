@@ -40,12 +40,39 @@ inline double excess_weight(std::uint16_t fx, const double n[3], int i)
   return std::max(0.0, (fx & state::kToLiquid) ? nc : -nc);
 }
 
-template <class Fn> void for_interior(Block &b, Fn fn)
+// Rows that this step's free-surface stages (2-7) can touch: interior rows within one row
+// (ghost rows included) of a row that holds an interface cell or a state bit when stage 2
+// starts. Conversions happen at interface cells and change only their 3 x 3 x 3 neighbours, so
+// every other row is plain liquid (fill 1) or gas (fill 0) and stays so: the stages skip it
+// instead of sweeping the whole block seven times (results identical).
+void active_rows(const Block &b, std::vector<unsigned char> &act)
+{
+  const Int3 e = b.extent(), se = b.stride_extent();
+  std::vector<unsigned char> has(static_cast<std::size_t>(se.y) * se.z);
+#pragma omp parallel for schedule(static) if (b.ncells() > kOmpMinCells)
+  for (int r = 0; r < se.y * se.z; ++r) {
+    const std::uint16_t *fl = b.flags.data() + b.index(-1, r % se.y - 1, r / se.y - 1);
+    unsigned acc = 0;
+    for (int x = 0; x < e.x + 2; ++x) acc |= (fl[x] & 0xFF) == kInterface || (fl[x] & state::kAll);
+    has[static_cast<std::size_t>(r)] = static_cast<unsigned char>(acc);
+  }
+  act.assign(static_cast<std::size_t>(e.y) * e.z, 0);
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y) {
+      unsigned char a = 0;
+      for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy) a |= has[static_cast<std::size_t>(y + dy) + se.y * static_cast<std::size_t>(z + dz)];
+      act[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z] = a;
+    }
+}
+
+template <class Fn> void for_interior(Block &b, const unsigned char *act, Fn fn)
 {
   const Int3 e = b.extent();
 #pragma omp parallel for collapse(2) schedule(static) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y) {
+      if (!act[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z]) continue;
       const std::size_t base = b.index(0, y, z);
       for (int x = 0; x < e.x; ++x) fn(base + x);
     }
@@ -102,11 +129,11 @@ FreeSurfaceStepper::FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options,
 }
 
 // Stage 2. Reads mass, macro rho (own cell) and the neighbourhood bits; writes kToLiquid/kToGas.
-void FreeSurfaceStepper::mark_conversions(Block &b)
+void FreeSurfaceStepper::mark_conversions(Block &b, const unsigned char *act)
 {
   const double eps = opt_.conversion_eps;
   const bool forced = opt_.forced_conversion;
-  for_interior(b, [&](std::size_t c) {
+  for_interior(b, act, [&](std::size_t c) {
     std::uint16_t fl = b.flags[c];
     if ((fl & 0xFF) != kInterface) return;
     const double rho = b.macro[c], m = b.mass[c];
@@ -186,19 +213,22 @@ void FreeSurfaceStepper::close_layer(Block &b)
 
 // Stage 5. Reads flags, mass, macro, fill (normals); writes excess = (excess/total weight, n)
 // of converting cells. Excess with no receiver goes to the process's pool. Returns that amount.
-double FreeSurfaceStepper::compute_excess(Block &b)
+double FreeSurfaceStepper::compute_excess(Block &b, const unsigned char *act)
 {
   const std::size_t n = b.ncells();
   double pooled = 0.0;
   const Int3 e = b.extent();
 #pragma omp parallel for collapse(2) schedule(static) reduction(+ : pooled) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
-    for (int y = 0; y < e.y; ++y)
+    for (int y = 0; y < e.y; ++y) {
+      if (!act[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z]) continue;
       for (int x = 0; x < e.x; ++x) {
         const std::size_t c = b.index(x, y, z);
         const std::uint16_t fl = b.flags[c];
-        for (int k = 0; k < 4; ++k) b.excess[k * n + c] = 0.0;
+        // Only converting cells' excess is read (gather_excess checks kConvert first, and
+        // writes every receiver's slot itself), so no other cell needs its slots cleared.
         if ((fl & 0xFF) != kInterface || !(fl & kConvert)) continue;
+        for (int k = 0; k < 4; ++k) b.excess[k * n + c] = 0.0;
         const double ex = (fl & state::kToLiquid) ? b.mass[c] - b.macro[c] : b.mass[c];
         double nrm[3] = {0, 0, 0};
         if (normal_weighted_) normal_at(b, c, nrm);
@@ -216,15 +246,16 @@ double FreeSurfaceStepper::compute_excess(Block &b)
         b.excess[c] = ex / w;
         for (int d = 0; d < 3; ++d) b.excess[(d + 1) * n + c] = nrm[d];
       }
+    }
   return pooled;
 }
 
 // Stage 6a. Each future interface cell pulls its shares from converting neighbours (a gather,
 // so the sum order is fixed and does not depend on the decomposition). Reads excess, flags.
-void FreeSurfaceStepper::gather_excess(Block &b)
+void FreeSurfaceStepper::gather_excess(Block &b, const unsigned char *act)
 {
   const std::size_t n = b.ncells();
-  for_interior(b, [&](std::size_t c) {
+  for_interior(b, act, [&](std::size_t c) {
     if (!receives_excess(b.flags[c])) return;
     double add = 0.0;
     for (int i = 1; i < kQ; ++i) {
@@ -241,7 +272,7 @@ void FreeSurfaceStepper::gather_excess(Block &b)
 }
 
 // Stage 6b. Applies the conversions. Reads flags, excess (gathered), macro; writes flags, mass.
-long long FreeSurfaceStepper::apply_conversions(Block &b)
+long long FreeSurfaceStepper::apply_conversions(Block &b, const unsigned char *act)
 {
   const std::size_t n = b.ncells();
   long long conv = 0;
@@ -249,7 +280,8 @@ long long FreeSurfaceStepper::apply_conversions(Block &b)
   const Int3 e = b.extent();
 #pragma omp parallel for collapse(2) schedule(static) reduction(+ : conv) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
-    for (int y = 0; y < e.y; ++y)
+    for (int y = 0; y < e.y; ++y) {
+      if (!act[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z]) continue;
       for (int x = 0; x < e.x; ++x) {
         const std::size_t c = b.index(x, y, z);
         const std::uint16_t fl = b.flags[c];
@@ -277,13 +309,14 @@ long long FreeSurfaceStepper::apply_conversions(Block &b)
           b.mass[c] += b.excess[c];
         }
       }
+    }
   return conv;
 }
 
 // Stage 7. Spreads the pool share over interface cells and sets fill = m / rho.
-void FreeSurfaceStepper::finish_fill(Block &b, double share)
+void FreeSurfaceStepper::finish_fill(Block &b, double share, const unsigned char *act)
 {
-  for_interior(b, [&](std::size_t c) {
+  for_interior(b, act, [&](std::size_t c) {
     const std::uint8_t t = b.type(c);
     if (t == kInterface) {
       b.mass[c] += share;
@@ -316,8 +349,13 @@ void FreeSurfaceStepper::step()
                 std::to_string(opt_.mass_tolerance) + ")");
   if (hooks_.after_stream) hooks_.after_stream(fluid_);
 
+  // Rows near the interface: the only ones stages 2-7 touch (active_rows).
+  active_.resize(blocks.size());
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) active_rows(blocks[bi], active_[bi]);
+  auto act = [&](std::size_t bi) { return active_[bi].data(); };
+
   // 2. Mark conversions (hysteresis + forced). -> exchange flags, macro.
-  for (Block &b : blocks) mark_conversions(b);
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) mark_conversions(blocks[bi], act(bi));
   halo.exchange(Field::kFlags);
   halo.exchange(Field::kMacro);
 
@@ -331,25 +369,28 @@ void FreeSurfaceStepper::step()
 
   // 5. Excess mass of converting cells, per unit weight. -> exchange excess.
   double pooled = 0.0;
-  for (Block &b : blocks) pooled += compute_excess(b);
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) pooled += compute_excess(blocks[bi], act(bi));
   fluid_.add_to_excess_pool(pooled);
   halo.exchange(Field::kExcess);
 
   // 6. Receivers gather their shares, then conversions are applied (own cells only).
   long long conv = 0;
-  for (Block &b : blocks) gather_excess(b);
-  for (Block &b : blocks) conv += apply_conversions(b);
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) gather_excess(blocks[bi], act(bi));
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) conv += apply_conversions(blocks[bi], act(bi));
 
   // 7. Pool: spread evenly over all interface cells once there are any; then fill levels.
   //    -> exchange flags (types), then neighbourhood bits -> exchange flags, fill, pdf.
   halo.exchange(Field::kFlags);
   long long n_if = 0;
-  for (Block &b : blocks) mark_interface_neighbourhood(b);
-  for (const Block &b : blocks) {
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Block &b = blocks[bi];
+    mark_interface_neighbourhood(blocks[bi], act(bi));
     const Int3 e = b.extent();
     for (int z = 0; z < e.z; ++z)
-      for (int y = 0; y < e.y; ++y)
+      for (int y = 0; y < e.y; ++y) {
+        if (!act(bi)[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z]) continue;
         for (int x = 0; x < e.x; ++x) n_if += b.type(b.index(x, y, z)) == kInterface;
+      }
   }
   n_if = halo.sum(n_if);
   const double pool = halo.sum(fluid_.excess_pool());
@@ -358,7 +399,7 @@ void FreeSurfaceStepper::step()
     share = pool / static_cast<double>(n_if);
     fluid_.pool_ref() = 0.0;
   }
-  for (Block &b : blocks) finish_fill(b, share);
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) finish_fill(blocks[bi], share, act(bi));
   halo.exchange(Field::kFlags);
   halo.exchange(Field::kFill);
   halo.exchange(Field::kPdf);

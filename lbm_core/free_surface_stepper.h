@@ -6,6 +6,7 @@
 #include "stepper_common.h"
 
 #include <string>
+#include <vector>
 
 namespace lbfs {
 
@@ -33,13 +34,14 @@ class FreeSurfaceStepper {
   void reset_mass_reference() { mass0_ = fluid_.total_mass(); }
 
  private:
-  void mark_conversions(Block &b);
+  // act: per interior row (y + e.y z) of the block, 1 if stages 2-7 may touch it this step.
+  void mark_conversions(Block &b, const unsigned char *act);
   void resolve_conflicts(Block &b);
   void close_layer(Block &b);
-  double compute_excess(Block &b);
-  void gather_excess(Block &b);
-  long long apply_conversions(Block &b);
-  void finish_fill(Block &b, double share);
+  double compute_excess(Block &b, const unsigned char *act);
+  void gather_excess(Block &b, const unsigned char *act);
+  long long apply_conversions(Block &b, const unsigned char *act);
+  void finish_fill(Block &b, double share, const unsigned char *act);
 
   Fluid &fluid_;
   FreeSurfaceOptions opt_;
@@ -48,6 +50,7 @@ class FreeSurfaceStepper {
   StepStats stats_;
   double mass0_ = 0.0;
   long long step_ = 0;
+  std::vector<std::vector<unsigned char>> active_;    // per block
 };
 
 }    // namespace lbfs

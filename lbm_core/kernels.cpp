@@ -648,12 +648,13 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   return total;
 }
 
-void mark_interface_neighbourhood(Block &b)
+void mark_interface_neighbourhood(Block &b, const unsigned char *active_rows)
 {
   const Int3 e = b.extent();
 #pragma omp parallel for collapse(2) schedule(static) if (b.ncells() > kOmpMinCells)
   for (int z = 0; z < e.z; ++z)
-    for (int y = 0; y < e.y; ++y)
+    for (int y = 0; y < e.y; ++y) {
+      if (active_rows && !active_rows[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z]) continue;
       for (int x = 0; x < e.x; ++x) {
         const std::size_t c = b.index(x, y, z);
         if (b.type(c) != kInterface) continue;
@@ -668,6 +669,7 @@ void mark_interface_neighbourhood(Block &b)
         if (!liq) fl |= state::kNoLiquidNb;
         b.flags[c] = fl;
       }
+    }
 }
 
 }    // namespace lbfs

@@ -41,6 +41,8 @@ struct KernelStats {
 KernelStats stream_collide(Block &b, const KernelParams &p);
 
 // Sets kNoGasNb / kNoLiquidNb on interior interface cells from the neighbours' types.
-void mark_interface_neighbourhood(Block &b);
+// active_rows (optional, one byte per interior row y + e.y z): rows without interface cells
+// may be marked 0 and are skipped.
+void mark_interface_neighbourhood(Block &b, const unsigned char *active_rows = nullptr);
 
 }    // namespace lbfs
