@@ -349,6 +349,24 @@ void prefill_box_walls(Block &b, double *a, const KernelParams &p, double face_f
   const Int3 e = b.extent(), off = b.offset();
   const DomainSpec &dom = b.domain();
   const std::size_t n = b.ncells();
+  // Candidate directions of a ghost cell: along each axis on which it is a ghost, c must point
+  // back into the block (a face cell has 5, an edge cell 1, a corner none), in ascending order.
+  static const struct Candidates {
+    int n[27], dir[27][kQ];
+    Candidates()
+    {
+      for (int k = 0; k < 27; ++k) {    // k = sx + 3 sy + 9 sz, s = 0 interior, 1 low ghost, 2 high
+        n[k] = 0;
+        const int side[3] = {k % 3, (k / 3) % 3, k / 9};
+        for (int i = 1; i < kQ; ++i) {
+          const int c[3] = {kCx[i], kCy[i], kCz[i]};
+          bool ok = true;
+          for (int d = 0; d < 3; ++d) ok = ok && (side[d] == 0 || c[d] == (side[d] == 1 ? 1 : -1));
+          if (ok) dir[k][n[k]++] = i;
+        }
+      }
+    }
+  } cand;
   auto visit = [&](int x, int y, int z) {
     const std::size_t s = b.index(x, y, z);
     const std::uint8_t ts = b.type(s);
@@ -356,7 +374,10 @@ void prefill_box_walls(Block &b, double *a, const KernelParams &p, double face_f
     const int gw[3] = {off.x + x, off.y + y, off.z + z};
     const int outside = outside_axes(dom, gw);
     if (!outside) return;
-    for (int i = 1; i < kQ; ++i) {
+    auto side = [](int v, int ext) { return v < 0 ? 1 : (v >= ext ? 2 : 0); };
+    const int k = side(x, e.x) + 3 * side(y, e.y) + 9 * side(z, e.z);
+    for (int m = 0; m < cand.n[k]; ++m) {
+      const int i = cand.dir[k][m];
       const int lx = x + kCx[i], ly = y + kCy[i], lz = z + kCz[i];
       if (!b.is_interior(lx, ly, lz)) continue;
       const std::size_t c = b.index(lx, ly, lz);
@@ -555,15 +576,30 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     const std::uint16_t *fl = b.flags.data() + b.index(-1, y, z);
     unsigned char *L = liq + rl * r;
     const bool ghost_row = y < 0 || z < 0 || y >= e.y || z >= e.z;
+    auto code = [](std::uint16_t f) {
+      const unsigned t = f & 0xFFu;
+      return static_cast<unsigned char>((t == kLiquid ? 3u : 0u) | (t == kInterface ? 1u : 0u));
+    };
+    // Inner cells first, branch-free (vectorised); walls can only be ghost cells.
     unsigned char all = 3, gas = 1;
-    for (std::size_t x = 0; x < rl; ++x) {
-      const std::uint16_t t = fl[x] & 0xFF;
-      unsigned char v = static_cast<unsigned char>((t == kLiquid ? 3 : 0) | (t == kInterface ? 1 : 0));
-      const bool end = x == 0 || x + 1 == rl;
-      if (!v && (ghost_row || end) && prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z)) v = 1;
+    for (std::size_t x = 1; x + 1 < rl; ++x) {
+      const unsigned char v = code(fl[x]);
       L[x] = v;
-      all &= end ? (v | 2) : v;
-      if (!end) gas &= t == kGas;
+      all &= v;
+      gas &= static_cast<unsigned char>((fl[x] & 0xFF) == kGas);
+    }
+    if (ghost_row) {
+      all = 3;
+      for (std::size_t x = 1; x + 1 < rl; ++x) {
+        if (!L[x] && prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z)) L[x] = 1;
+        all &= L[x];
+      }
+    }
+    for (std::size_t x : {std::size_t(0), rl - 1}) {
+      unsigned char v = code(fl[x]);
+      if (!v && prefilled_wall(fl[x], static_cast<int>(x) - 1, y, z)) v = 1;
+      L[x] = v;
+      all &= v | 2;    // the ends are never the centre of a cell's neighbourhood
     }
     row_nb[r] = all & 1;
     row_ctr[r] = (all >> 1) & 1;
