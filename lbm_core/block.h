@@ -83,9 +83,12 @@ class Block {
   std::vector<double> solid_velocity;  // 3 x ncells, empty until enabled
   std::vector<double> solid_force;     // 3 x ncells, empty until enabled
   // Direct forcing, applied inside the stream-collide kernel (particles_direct_forcing.h):
-  // df_coef 4 x ncells, A = sum of node weights w and B = sum of w u_p over the particles
-  // covering the node (0 elsewhere); df_moments 4 x ncells, written by the kernel where A != 0:
-  // rho and the velocity u_f the collision would see without the particles. Empty until enabled.
+  // df_coef: A = sum of node weights w over the particles covering the node (0 elsewhere),
+  // ncells values, then B = sum of w u_p, 3 per cell interleaved (B of cell c at n + 3c + d);
+  // df_moments, written by the kernel where A != 0: rho and the velocity u_f the collision would
+  // see without the particles, 4 per cell interleaved (at 4c + k). The kernel reads A of every
+  // cell as one stream; interleaving B and the moments keeps a node's data in one cache line
+  // (measured: 8 separate streams slowed the kernel and the load sums). Empty until enabled.
   std::vector<double> df_coef;
   std::vector<double> df_moments;
 

@@ -200,7 +200,7 @@ CellSample Fluid::sample(const Block &b, std::size_t c) const
     if (!b.node_force.empty()) F += b.node_force[d * n + c];
     // Direct forcing's reaction of the last step, as the kernel applied it.
     if (!b.df_coef.empty() && b.df_coef[c] != 0.0)
-      F -= b.df_moments[c] * (b.df_coef[c] * b.df_moments[(1 + d) * n + c] - b.df_coef[(1 + d) * n + c]);
+      F -= b.df_moments[4 * c] * (b.df_coef[c] * b.df_moments[4 * c + 1 + d] - b.df_coef[n + 3 * c + d]);
     s.u[d] = (j[d] - 0.5 * F) / r;
   }
   return s;

@@ -134,7 +134,8 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   const double *nfy = kNodeForce ? nf + n + base : nullptr;
   const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
   const double *dfc = kDF ? b.df_coef.data() + base : nullptr;
-  double *dfm = kDF ? const_cast<double *>(b.df_moments.data()) + base : nullptr;
+  const double *dfb = kDF ? b.df_coef.data() + n + 3 * base : nullptr;
+  double *dfm = kDF ? const_cast<double *>(b.df_moments.data()) + 4 * base : nullptr;
   double m = 0.0, um = 0.0;
   // Explicit SIMD: the 19 PDFs of kW8 cells stay in registers (GCC's own vectorisation of a
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
@@ -187,9 +188,11 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
       for (int l = 0; l < kW8; ++l) any = any || A[l] != 0.0;
       if (any) {    // most vectors hold no particle node: skip the other 7 streams
         V B[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0}, mom[4];
-        for (int d = 0; d < 3; ++d) load_lanes(B[d], dfc + (1 + d) * n + x0, len);
+        for (int l = 0; l < len; ++l)
+          for (int d = 0; d < 3; ++d) B[d][l] = dfb[3 * (x0 + l) + d];
         direct_forcing(rho, jx, jy, jz, fx, fy, fz, A, B[0], B[1], B[2], mom);
-        for (int d = 0; d < 4; ++d) store_lanes(dfm + d * n + x0, mom[d], len);
+        for (int l = 0; l < len; ++l)
+          for (int k = 0; k < 4; ++k) dfm[4 * (x0 + l) + k] = mom[k][l];
       }
     }
     const V inv = 1.0 / rho;
@@ -512,9 +515,9 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     for (int d = 0; d < 3; ++d) F[d] += b.node_force[d * n + c];
   if (!b.df_coef.empty() && b.df_coef[c] != 0.0) {
     double mom[4];
-    direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], b.df_coef[c], b.df_coef[n + c],
-                   b.df_coef[2 * n + c], b.df_coef[3 * n + c], mom);
-    for (int d = 0; d < 4; ++d) b.df_moments[d * n + c] = mom[d];
+    direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], b.df_coef[c], b.df_coef[n + 3 * c],
+                   b.df_coef[n + 3 * c + 1], b.df_coef[n + 3 * c + 2], mom);
+    for (int k = 0; k < 4; ++k) b.df_moments[4 * c + k] = mom[k];
   }
   const double inv = 1.0 / rho;
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,

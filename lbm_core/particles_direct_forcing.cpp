@@ -152,7 +152,8 @@ void DirectForcing::scatter_block(Block &b, std::size_t bi)
     };
     for (std::size_t k = 0; k < old_n_; ++k)
       visit(old_[bi * old_n_ + k], [&](const Entry &en) {
-        for (int d = 0; d < 4; ++d) A[d * n + en.cell] = 0.0;
+        A[en.cell] = 0.0;
+        for (int d = 0; d < 3; ++d) A[n + 3 * en.cell + d] = 0.0;
       });
     for (std::size_t k = 0; k < np; ++k) {
       const SphereState &p = parts_[k];
@@ -160,7 +161,7 @@ void DirectForcing::scatter_block(Block &b, std::size_t bi)
         double wr[3];
         cross(p.omega, en.r, wr);
         A[en.cell] += en.w;
-        for (int d = 0; d < 3; ++d) A[(1 + d) * n + en.cell] += en.w * (p.v[d] + wr[d]);
+        for (int d = 0; d < 3; ++d) A[n + 3 * en.cell + d] += en.w * (p.v[d] + wr[d]);
       });
     }
   }
@@ -176,14 +177,14 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
   SphereLoad load;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
-    const std::size_t n = b.ncells();
     const double *M = b.df_moments.data();
     for (const Entry &en : lists_[bi * np + k].e) {
-      const double rho = M[en.cell];
+      const double *mc = M + 4 * en.cell;
+      const double rho = mc[0];
       double wr[3], f[3], tq[3];
       cross(p.omega, en.r, wr);
       for (int d = 0; d < 3; ++d) {
-        f[d] = en.w * rho * (M[(1 + d) * n + en.cell] - (p.v[d] + wr[d]));
+        f[d] = en.w * rho * (mc[1 + d] - (p.v[d] + wr[d]));
         load.force[d] += f[d];
       }
       cross(en.r, f, tq);
