@@ -876,43 +876,48 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   int **const firstneigh = list->firstneigh;
   int **const firsttouch = fix_history->firstflag;
   double **const firsthistory = fix_history->firstvalue;
+  const sus::PairConstants *const cst = consts.data();
+  const int ntp = ntp1;
 
   if (!block) block.reset(new sus::PairBlock);
   sus::PairBlock &b = *block;
   constexpr int B = sus::PairBlock::kSize;
   int bjj[B];    // position in i's neighbour list (touch flag, history)
-  int nb = 0, cls_of_block = -1;
 
-  // running sums on the current atom i (flushed when i changes, as eval() does at list end),
-  // and i's rows of the touch flags, histories and constants
-  int cur_i = -1;
-  sus::Vec3 fi, ti;
-  int *touch_i = nullptr;
-  double *hist_i = nullptr;
-  const sus::PairConstants *crow_i = nullptr;
-  auto flush_i = [&]() {
-    if (cur_i < 0) return;
-    f[3 * cur_i] += fi.x;
-    f[3 * cur_i + 1] += fi.y;
-    f[3 * cur_i + 2] += fi.z;
-    torque[3 * cur_i] += ti.x;
-    torque[3 * cur_i + 1] += ti.y;
-    torque[3 * cur_i + 2] += ti.z;
-  };
+  // running sums on the current atom i, carried from block to block (flushed when i changes,
+  // as eval() does at list end)
+  int carry_i = -1;
+  sus::Vec3 carry_fi, carry_ti;
 
-  auto flush = [&]() {
-    if (nb == 0) return;
-    sus::evaluate_block<sus::VecMath>(consts[cls_of_block], at, b, nb);
-    for (int p = 0; p < nb; p++) {
+  // Passes 2 and 3 on the n pairs of b, all of block class cls. Everything the pair loop
+  // updates is a local here: captured by reference (through the closure) the running sums and
+  // the array pointers were stored and reloaded on every pair, since the stores into f and
+  // torque might alias them (perf: the largest cost of this pass).
+  auto flush = [&](const int n, const int cls) {
+    sus::evaluate_block<sus::VecMath>(cst[cls], at, b, n);
+    double *const fl = f, *const tq = torque;
+    int cur_i = carry_i;
+    sus::Vec3 fi = carry_fi, ti = carry_ti;
+    int *touch_i = (cur_i >= 0) ? firsttouch[cur_i] : nullptr;
+    double *hist_i = (cur_i >= 0) ? firsthistory[cur_i] : nullptr;
+    const sus::PairConstants *crow_i = (cur_i >= 0) ? &cst[type[cur_i] * ntp] : nullptr;
+    for (int p = 0; p < n; p++) {
       const int i = b.i[p], j = b.j[p], jj = bjj[p];
       if (i != cur_i) {
-        flush_i();
+        if (cur_i >= 0) {
+          fl[3 * cur_i] += fi.x;
+          fl[3 * cur_i + 1] += fi.y;
+          fl[3 * cur_i + 2] += fi.z;
+          tq[3 * cur_i] += ti.x;
+          tq[3 * cur_i + 1] += ti.y;
+          tq[3 * cur_i + 2] += ti.z;
+        }
         cur_i = i;
         fi = sus::Vec3{};
         ti = sus::Vec3{};
         touch_i = firsttouch[i];
         hist_i = firsthistory[i];
-        crow_i = &consts[type[i] * ntp1];
+        crow_i = &cst[type[i] * ntp];
       }
       int &touch = touch_i[jj];
       sus::PairOutput o;
@@ -937,21 +942,28 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
       fi = fi + o.f1;
       ti = ti + o.t1;
       if (NEWTON_PAIR || j < nlocal) {
-        f[3 * j] -= o.f1.x;
-        f[3 * j + 1] -= o.f1.y;
-        f[3 * j + 2] -= o.f1.z;
-        torque[3 * j] += o.t2.x;
-        torque[3 * j + 1] += o.t2.y;
-        torque[3 * j + 2] += o.t2.z;
+        fl[3 * j] -= o.f1.x;
+        fl[3 * j + 1] -= o.f1.y;
+        fl[3 * j + 2] -= o.f1.z;
+        tq[3 * j] += o.t2.x;
+        tq[3 * j + 1] += o.t2.y;
+        tq[3 * j + 2] += o.t2.z;
       }
       if (EVFLAG)
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z,
-                     x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1],
-                     x[3 * i + 2] - x[3 * j + 2]);
+                     b.dx[p], b.dy[p], b.dz[p]);
     }
-    nb = 0;
+    carry_i = cur_i;
+    carry_fi = fi;
+    carry_ti = ti;
   };
 
+  // Pass 1: the pairs within reach into blocks. Branch-free in the reach test (about one pair
+  // in eight is out of reach, at random, so a branch on it is mispredicted often): every pair
+  // is written to the block and the count advances only for pairs within reach. The rare
+  // events (an out-of-reach pair still flagged as touching, a new block class, a full
+  // block) are the only branches.
+  int nb = 0, cls_of_block = -1;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
@@ -959,8 +971,8 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
     double *const allhistory = firsthistory[i];
     const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    const sus::PairConstants *const crow = &consts[itype * ntp1];
-    const int *const clsrow = &block_class[itype * ntp1];
+    const sus::PairConstants *const crow = &cst[itype * ntp];
+    const int *const clsrow = &block_class[itype * ntp];
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     const double radi = radius[i];
 
@@ -973,23 +985,36 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
       const double rsq = delx * delx + dely * dely + delz * delz;
       const sus::PairConstants &c = crow[jtype];
       const double reach = radi + radius[j] + c.reach;
-      if (rsq >= reach * reach) {
-        reset_if_touching(c, touch[jj], &allhistory[nh * jj]);
-        continue;
-      }
+      const int in = rsq < reach * reach;
+      if ((in ^ 1) & (touch[jj] != 0)) reset_if_touching(c, touch[jj], &allhistory[nh * jj]);
       const int cls = clsrow[jtype];
-      if (cls != cls_of_block) {
-        flush();
+      if (in & (cls != cls_of_block)) {
+        if (nb) flush(nb, cls_of_block);
+        nb = 0;
         cls_of_block = cls;
       }
       b.i[nb] = i;
       b.j[nb] = j;
+      b.dx[nb] = delx;
+      b.dy[nb] = dely;
+      b.dz[nb] = delz;
       bjj[nb] = jj;
-      if (++nb == B) flush();
+      nb += in;
+      if (nb == B) {
+        flush(nb, cls_of_block);
+        nb = 0;
+      }
     }
   }
-  flush();
-  flush_i();
+  if (nb) flush(nb, cls_of_block);
+  if (carry_i >= 0) {
+    f[3 * carry_i] += carry_fi.x;
+    f[3 * carry_i + 1] += carry_fi.y;
+    f[3 * carry_i + 2] += carry_fi.z;
+    torque[3 * carry_i] += carry_ti.x;
+    torque[3 * carry_i + 1] += carry_ti.y;
+    torque[3 * carry_i + 2] += carry_ti.z;
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -810,6 +810,9 @@ struct AtomArrays {
 struct PairBlock {
   static constexpr int kSize = 64;
   alignas(64) int i[kSize], j[kSize];
+  // d = x_i - x_j (input): the caller has it from its distance check, and three stores
+  // there are cheaper than six gathers of x here
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize];
   alignas(64) double h[kSize];
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
   alignas(64) double t1x[kSize], t1y[kSize], t1z[kSize], t2x[kSize], t2y[kSize], t2z[kSize];
@@ -828,11 +831,13 @@ struct BlockPairInput {
   Vec3 d, u, w1, w2;
   double a1, a2;
 };
-LBFS_SUSP_INLINE BlockPairInput block_pair_input(const AtomArrays &at, int i, int j)
+LBFS_SUSP_INLINE BlockPairInput block_pair_input(const AtomArrays &at, const PairBlock &b,
+                                                 int p)
 {
-  const double *const x = at.x, *const v = at.v, *const w = at.omega;
+  const int i = b.i[p], j = b.j[p];
+  const double *const v = at.v, *const w = at.omega;
   BlockPairInput in;
-  in.d = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
+  in.d = {b.dx[p], b.dy[p], b.dz[p]};
   in.u = {v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]};
   in.w1 = {w[3 * i], w[3 * i + 1], w[3 * i + 2]};
   in.w2 = {w[3 * j], w[3 * j + 1], w[3 * j + 2]};
@@ -886,7 +891,7 @@ inline void evaluate_block_form(const PairConstants &c, const AtomArrays &at, Pa
   // third of its time) and the multiplications bound it, not the chain latency.
   LBFS_BLOCK_LOOP
   for (int p = 0; p < n; ++p) {
-    const BlockPairInput in = block_pair_input(at, b.i[p], b.j[p]);
+    const BlockPairInput in = block_pair_input(at, b, p);
     const double a1 = in.a1, a2 = in.a2;
     const double r = norm(in.d);
     const Vec3 nn = (1.0 / r) * in.d;
@@ -955,7 +960,7 @@ LBFS_SUSP_INLINE PairOutput complete_block_pair(const PairConstants &c, const At
     return out;
   }
   // n as the kernel computed it (same operations, so the same bits)
-  const BlockPairInput in = block_pair_input(at, b.i[p], b.j[p]);
+  const BlockPairInput in = block_pair_input(at, b, p);
   const Vec3 n = (1.0 / norm(in.d)) * in.d;
   const Vec3 vt = tangential_part(in.u, n) - cross(in.a1 * in.w1 + in.a2 * in.w2, n);
   const double aeff = in.a1 * in.a2 / (in.a1 + in.a2);    // as pair_geometry computes it

@@ -785,6 +785,9 @@ double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub
       for (double &q : cases[p].hist) q = 0.01 * uni(rng);
       b.i[p] = i;
       b.j[p] = j;
+      b.dx[p] = in.d.x;
+      b.dy[p] = in.d.y;
+      b.dz[p] = in.d.z;
     }
     evaluate_block<Math>(c, at, b, nblock);
     for (int p = 0; p < nblock; ++p) {
