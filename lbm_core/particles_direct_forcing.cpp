@@ -13,6 +13,10 @@ namespace lbfs {
 using namespace d3q19;
 using particles::cross;
 
+// Node lists run along rows of a sphere, a new row every ~10 entries, each somewhere else in
+// memory: fetch the data of the entry this far ahead (the loops are latency bound otherwise).
+constexpr std::size_t kAhead = 16;
+
 DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(options)
 {
   fluid.enable_direct_forcing();
@@ -144,7 +148,14 @@ void DirectForcing::scatter_block(Block &b, std::size_t bi)
     auto visit = [&](const NodeList &l, auto &&op) {
       if (l.e.empty() || l.cmax < clo || l.cmin >= chi) return;
       if (l.cmin >= clo && l.cmax < chi) {
-        for (const Entry &en : l.e) op(en);
+        const std::size_t m = l.e.size();
+        for (std::size_t j = 0; j < m; ++j) {
+          if (j + kAhead < m) {
+            __builtin_prefetch(A + l.e[j + kAhead].cell, 1);
+            __builtin_prefetch(A + n + 3 * l.e[j + kAhead].cell, 1);
+          }
+          op(l.e[j]);
+        }
       } else {
         for (const Entry &en : l.e)
           if (en.cell >= clo && en.cell < chi) op(en);
@@ -178,7 +189,11 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const double *M = b.df_moments.data();
-    for (const Entry &en : lists_[bi * np + k].e) {
+    const std::vector<Entry> &list = lists_[bi * np + k].e;
+    const std::size_t m = list.size();
+    for (std::size_t j = 0; j < m; ++j) {
+      const Entry &en = list[j];
+      if (j + kAhead < m) __builtin_prefetch(M + 4 * list[j + kAhead].cell);
       const double *mc = M + 4 * en.cell;
       const double rho = mc[0];
       double wr[3], f[3], tq[3];
