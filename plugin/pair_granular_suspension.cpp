@@ -29,6 +29,12 @@ namespace sus = lbfs::suspension;
 static_assert(std::is_trivially_copyable<sus::PairModel>::value,
               "PairModel is written to restart files as raw bytes");
 
+#if defined(__GNUC__)
+#define LBFS_NOINLINE __attribute__((noinline))
+#else
+#define LBFS_NOINLINE
+#endif
+
 namespace {
 
 constexpr int RESTART_VERSION = 1;
@@ -892,8 +898,9 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   // Passes 2 and 3 on the n pairs of b, all of block class cls. Everything the pair loop
   // updates is a local here: captured by reference (through the closure) the running sums and
   // the array pointers were stored and reloaded on every pair, since the stores into f and
-  // torque might alias them (perf: the largest cost of this pass).
-  auto flush = [&](const int n, const int cls) {
+  // torque might alias them. Not inlined: inlined, the vector kernel's register pressure made
+  // pass 1 below keep its loop invariants on the stack.
+  auto flush = [&](const int n, const int cls) LBFS_NOINLINE {
     sus::evaluate_block<sus::VecMath>(cst[cls], at, b, n);
     double *const fl = f, *const tq = torque;
     int cur_i = carry_i;
