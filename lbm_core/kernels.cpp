@@ -342,63 +342,67 @@ inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, in
   return w;
 }
 
-// Writes into every box-wall ghost cell s, for each direction i whose receiver s + c_i is an
-// interior fluid cell, the population that receiver pulls from s (bounce-back or free-slip
-// mirror), and adds the link's momentum to the face forces. A wall cell's slot i is read only by
-// s + c_i, so after this the fast SIMD path treats liquid next to a wall like bulk liquid.
-// Reads: pdf (interior and fluid ghosts), flags. Writes: pdf slots of wall ghosts.
-void prefill_box_walls(Block &b, double *a, const KernelParams &p, double face_force[18])
+// For the fluid cells of row (y, z) next to a box wall: writes into each box-wall ghost cell s
+// that a cell c pulls from (s = c - c_i) the population c receives (bounce-back or free-slip
+// mirror), and adds the link's momentum to ff (this row's face forces). A wall slot (i, s) is
+// read only by s + c_i, so after this the fast SIMD path treats liquid next to a wall like bulk
+// liquid; doing it row by row inside the kernel's loop finds c's PDFs in cache and is race-free.
+// Reads: pdf of the row's cells and of free-slip mirror cells, flags. Writes: wall-ghost slots.
+// Returns whether any link was found.
+bool prefill_row_walls(Block &b, double *a, int y, int z, const KernelParams &p, double ff[18])
 {
   const Int3 e = b.extent(), off = b.offset();
   const DomainSpec &dom = b.domain();
   const std::size_t n = b.ncells();
-  // Candidate directions of a ghost cell: along each axis on which it is a ghost, c must point
-  // back into the block (a face cell has 5, an edge cell 1, a corner none), in ascending order.
+  // Directions whose source lies beyond the block for a cell on the given sides (k = sx + 3 sy
+  // + 9 sz; side 0 inside, 1 at the low end, 2 at the high end), in ascending order.
   static const struct Candidates {
     int n[27], dir[27][kQ];
     Candidates()
     {
-      for (int k = 0; k < 27; ++k) {    // k = sx + 3 sy + 9 sz, s = 0 interior, 1 low ghost, 2 high
+      for (int k = 0; k < 27; ++k) {
         n[k] = 0;
         const int side[3] = {k % 3, (k / 3) % 3, k / 9};
         for (int i = 1; i < kQ; ++i) {
           const int c[3] = {kCx[i], kCy[i], kCz[i]};
-          bool ok = true;
-          for (int d = 0; d < 3; ++d) ok = ok && (side[d] == 0 || c[d] == (side[d] == 1 ? 1 : -1));
-          if (ok) dir[k][n[k]++] = i;
+          bool out = false;
+          for (int d = 0; d < 3; ++d) out = out || (side[d] == 1 && c[d] == 1) || (side[d] == 2 && c[d] == -1);
+          if (out) dir[k][n[k]++] = i;
         }
       }
     }
   } cand;
-  auto visit = [&](int x, int y, int z) {
-    const std::size_t s = b.index(x, y, z);
-    const std::uint8_t ts = b.type(s);
-    if (!is_box_wall_type(ts)) return;
-    const int gw[3] = {off.x + x, off.y + y, off.z + z};
-    const int outside = outside_axes(dom, gw);
-    if (!outside) return;
-    auto side = [](int v, int ext) { return v < 0 ? 1 : (v >= ext ? 2 : 0); };
+  const bool thin = e.x < 2 || e.y < 2 || e.z < 2;    // a cell at both ends of an axis
+  auto side = [](int v, int ext) { return v == 0 ? 1 : (v == ext - 1 ? 2 : 0); };
+  bool any = false;
+  auto visit = [&](int x) {
+    const std::size_t c = b.index(x, y, z);
+    if (!is_fluid(b.type(c))) return;
     const int k = side(x, e.x) + 3 * side(y, e.y) + 9 * side(z, e.z);
-    for (int m = 0; m < cand.n[k]; ++m) {
-      const int i = cand.dir[k][m];
-      const int lx = x + kCx[i], ly = y + kCy[i], lz = z + kCz[i];
-      if (!b.is_interior(lx, ly, lz)) continue;
-      const std::size_t c = b.index(lx, ly, lz);
-      if (!is_fluid(b.type(c))) continue;
-      const WallLink w = box_wall_link(b, a, c, lx, ly, lz, i, ts, outside, gw, p);
+    const int nd = thin ? kQ - 1 : cand.n[k];
+    for (int m = 0; m < nd; ++m) {
+      const int i = thin ? m + 1 : cand.dir[k][m];
+      const int sx = x - kCx[i], sy = y - kCy[i], sz = z - kCz[i];
+      if (b.is_interior(sx, sy, sz)) continue;
+      const std::size_t s = b.index(sx, sy, sz);
+      const std::uint8_t ts = b.type(s);
+      if (!is_box_wall_type(ts)) continue;
+      const int gs[3] = {off.x + sx, off.y + sy, off.z + sz};
+      const int outside = outside_axes(dom, gs);
+      if (!outside) continue;
+      const WallLink w = box_wall_link(b, a, c, x, y, z, i, ts, outside, gs, p);
       a[i * n + s] = w.f;
-      add_face(face_force, outside, gw, w.mom);
+      add_face(ff, outside, gs, w.mom);
+      any = true;
     }
   };
-  for (int z = -1; z <= e.z; ++z)
-    for (int y = -1; y <= e.y; ++y) {
-      if (y >= 0 && y < e.y && z >= 0 && z < e.z) {
-        visit(-1, y, z);
-        visit(e.x, y, z);
-        continue;
-      }
-      for (int x = -1; x <= e.x; ++x) visit(x, y, z);
-    }
+  if (y == 0 || z == 0 || y == e.y - 1 || z == e.z - 1) {
+    for (int x = 0; x < e.x; ++x) visit(x);
+  } else {
+    visit(0);
+    if (e.x > 1) visit(e.x - 1);
+  }
+  return any;
 }
 
 // General cell: any mix of neighbour kinds.
@@ -549,8 +553,14 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   double *pa = b.pdf();
   const double *a = pa;
   double *out = b.pdf_next();
-  double wall_ff[18] = {};
-  prefill_box_walls(b, pa, p, wall_ff);
+  // Face forces of the wall links, per row (summed in row order after the loop, so they do not
+  // depend on the number of threads).
+  static thread_local std::vector<double> row_ff;
+  static thread_local std::vector<unsigned char> row_has_ff;
+  row_ff.resize(18 * static_cast<std::size_t>(e.y) * e.z);
+  row_has_ff.assign(static_cast<std::size_t>(e.y) * e.z, 0);
+  double *rff = row_ff.data();    // thread_local: the loop's threads use these pointers
+  unsigned char *rhf = row_has_ff.data();
   const Int3 off = b.offset();
   const DomainSpec &dom = b.domain();
   // A box-wall ghost now holds what its neighbours pull from it: it counts as plain liquid.
@@ -621,6 +631,12 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     for (int y = 0; y < e.y; ++y) {
       const std::size_t rc = static_cast<std::size_t>(y + 1) + se.y * (z + 1);    // this row
       if (row_gas[rc]) continue;
+      {
+        const std::size_t ri = static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z;
+        double *rf = rff + 18 * ri;
+        for (int k = 0; k < 18; ++k) rf[k] = 0.0;
+        rhf[ri] = prefill_row_walls(b, pa, y, z, p, rf);
+      }
       bool whole = row_ctr[rc];
       for (int dz = 0; dz < 3; ++dz)
         for (int dy = 0; dy < 3; ++dy) whole = whole && row_nb[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
@@ -681,6 +697,10 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   total.interface_mass = im;
   total.umax2 = um;
   total.n_interface = nif;
+  double wall_ff[18] = {};
+  for (std::size_t ri = 0; ri < static_cast<std::size_t>(e.y) * e.z; ++ri)
+    if (rhf[ri])
+      for (int k = 0; k < 18; ++k) wall_ff[k] += rff[18 * ri + k];
   for (int k = 0; k < 18; ++k) total.face_force[k] = ff[k] + wall_ff[k];
   for (int k = 0; k < 3; ++k) total.obstacle_force[k] = of[k];
   total.non_finite = bad || !std::isfinite(lm) || !std::isfinite(im);
