@@ -92,6 +92,17 @@ class Block {
   std::vector<double> df_coef;
   std::vector<double> df_moments;
 
+  // Links from box-wall ghost cells into this block (source s, receiver c, direction i; for free
+  // slip the mirror cell sm and direction im; face: where each momentum component goes), grouped
+  // by the receiver's row. Built by stream_collide on first use and reused: a block's walls never
+  // move (each step still checks that s is a wall and c is fluid). Internal to kernels.cpp.
+  struct WallLinkRec {
+    std::size_t s, c, sm;
+    std::uint8_t i, io, im, ts, face[3];
+  };
+  std::vector<WallLinkRec> wall_links;
+  std::vector<std::uint32_t> wall_link_rows;    // e.y * e.z + 1 offsets; empty until built
+
   std::uint8_t type(std::size_t n) const { return static_cast<std::uint8_t>(flags[n] & 0xFF); }
   void set_type(std::size_t n, std::uint8_t t) { flags[n] = t; }
 

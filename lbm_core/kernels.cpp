@@ -342,46 +342,34 @@ inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, in
   return w;
 }
 
-// For the fluid cells of row (y, z) next to a box wall: writes into each box-wall ghost cell s
-// that a cell c pulls from (s = c - c_i) the population c receives (bounce-back or free-slip
-// mirror), and adds the link's momentum to ff (this row's face forces). A wall slot (i, s) is
-// read only by s + c_i, so after this the fast SIMD path treats liquid next to a wall like bulk
-// liquid; doing it row by row inside the kernel's loop finds c's PDFs in cache and is race-free.
-// Reads: pdf of the row's cells and of free-slip mirror cells, flags. Writes: wall-ghost slots.
-// Returns whether any link was found.
-bool prefill_row_walls(Block &b, double *a, int y, int z, const KernelParams &p, double ff[18])
+// Lists every link from a box-wall ghost cell s into the block (receiver c = s + c_i), grouped
+// by the receiver's row, in the order x, then direction: Block::wall_links (see block.h).
+void build_wall_links(Block &b)
 {
   const Int3 e = b.extent(), off = b.offset();
   const DomainSpec &dom = b.domain();
-  const std::size_t n = b.ncells();
   // Directions whose source lies beyond the block for a cell on the given sides (k = sx + 3 sy
   // + 9 sz; side 0 inside, 1 at the low end, 2 at the high end), in ascending order.
-  static const struct Candidates {
-    int n[27], dir[27][kQ];
-    Candidates()
-    {
-      for (int k = 0; k < 27; ++k) {
-        n[k] = 0;
-        const int side[3] = {k % 3, (k / 3) % 3, k / 9};
-        for (int i = 1; i < kQ; ++i) {
-          const int c[3] = {kCx[i], kCy[i], kCz[i]};
-          bool out = false;
-          for (int d = 0; d < 3; ++d) out = out || (side[d] == 1 && c[d] == 1) || (side[d] == 2 && c[d] == -1);
-          if (out) dir[k][n[k]++] = i;
-        }
-      }
+  int cn[27], cdir[27][kQ];
+  for (int k = 0; k < 27; ++k) {
+    cn[k] = 0;
+    const int side[3] = {k % 3, (k / 3) % 3, k / 9};
+    for (int i = 1; i < kQ; ++i) {
+      const int c[3] = {kCx[i], kCy[i], kCz[i]};
+      bool out = false;
+      for (int d = 0; d < 3; ++d) out = out || (side[d] == 1 && c[d] == 1) || (side[d] == 2 && c[d] == -1);
+      if (out) cdir[k][cn[k]++] = i;
     }
-  } cand;
+  }
   const bool thin = e.x < 2 || e.y < 2 || e.z < 2;    // a cell at both ends of an axis
   auto side = [](int v, int ext) { return v == 0 ? 1 : (v == ext - 1 ? 2 : 0); };
-  bool any = false;
-  auto visit = [&](int x) {
-    const std::size_t c = b.index(x, y, z);
-    if (!is_fluid(b.type(c))) return;
+  b.wall_links.clear();
+  b.wall_link_rows.assign(static_cast<std::size_t>(e.y) * e.z + 1, 0);
+  auto visit = [&](int x, int y, int z) {
     const int k = side(x, e.x) + 3 * side(y, e.y) + 9 * side(z, e.z);
-    const int nd = thin ? kQ - 1 : cand.n[k];
+    const int nd = thin ? kQ - 1 : cn[k];
     for (int m = 0; m < nd; ++m) {
-      const int i = thin ? m + 1 : cand.dir[k][m];
+      const int i = thin ? m + 1 : cdir[k][m];
       const int sx = x - kCx[i], sy = y - kCy[i], sz = z - kCz[i];
       if (b.is_interior(sx, sy, sz)) continue;
       const std::size_t s = b.index(sx, sy, sz);
@@ -390,17 +378,81 @@ bool prefill_row_walls(Block &b, double *a, int y, int z, const KernelParams &p,
       const int gs[3] = {off.x + sx, off.y + sy, off.z + sz};
       const int outside = outside_axes(dom, gs);
       if (!outside) continue;
-      const WallLink w = box_wall_link(b, a, c, x, y, z, i, ts, outside, gs, p);
-      a[i * n + s] = w.f;
-      add_face(ff, outside, gs, w.mom);
-      any = true;
+      Block::WallLinkRec r{};
+      r.s = s;
+      r.c = b.index(x, y, z);
+      r.sm = r.c;
+      r.i = static_cast<std::uint8_t>(i);
+      r.io = static_cast<std::uint8_t>(opposite(i));
+      r.im = r.i;
+      r.ts = ts;
+      if (ts == kFreeSlipWall) {    // the mirror of box_wall_link
+        int mask = 0;
+        for (int d = 0; d < 3; ++d)
+          if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip) mask |= 1 << d;
+        r.im = static_cast<std::uint8_t>(kDirs.flip[mask][i]);
+        const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i], mz = (mask & 4) ? 0 : -kCz[i];
+        r.sm = b.index(x + mx, y + my, z + mz);
+      }
+      int first = -1;    // the face each momentum component goes to, as add_face
+      for (int d = 0; d < 3; ++d)
+        if (outside & (1 << d)) {
+          first = d;
+          break;
+        }
+      for (int d = 0; d < 3; ++d) {
+        const int ax = (outside & (1 << d)) ? d : first;
+        r.face[d] = static_cast<std::uint8_t>(3 * (2 * ax + (gs[ax] < 0 ? 0 : 1)) + d);
+      }
+      b.wall_links.push_back(r);
     }
   };
-  if (y == 0 || z == 0 || y == e.y - 1 || z == e.z - 1) {
-    for (int x = 0; x < e.x; ++x) visit(x);
-  } else {
-    visit(0);
-    if (e.x > 1) visit(e.x - 1);
+  for (int z = 0; z < e.z; ++z)
+    for (int y = 0; y < e.y; ++y) {
+      if (y == 0 || z == 0 || y == e.y - 1 || z == e.z - 1) {
+        for (int x = 0; x < e.x; ++x) visit(x, y, z);
+      } else {
+        visit(0, y, z);
+        if (e.x > 1) visit(e.x - 1, y, z);
+      }
+      b.wall_link_rows[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z + 1] =
+          static_cast<std::uint32_t>(b.wall_links.size());
+    }
+}
+
+// For the fluid cells of row ri next to a box wall: writes into each box-wall ghost slot (i, s)
+// they pull from the population they receive (bounce-back or free-slip mirror, as
+// box_wall_link) and adds the link's momentum to ff (this row's face forces). A wall slot is
+// read only by s + c_i, so after this the fast SIMD path treats liquid next to a wall like bulk
+// liquid; doing it row by row inside the kernel's loop is race-free and finds the row's PDFs
+// in cache. Reads: pdf of the row's cells and of mirror cells, flags. Writes: wall-ghost slots.
+// Returns whether any link was found.
+bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &p, double ff[18])
+{
+  const std::size_t n = b.ncells();
+  const std::uint32_t lo = b.wall_link_rows[ri], hi = b.wall_link_rows[ri + 1];
+  bool any = false;
+  for (std::uint32_t k = lo; k < hi; ++k) {
+    const Block::WallLinkRec &r = b.wall_links[k];
+    if (b.type(r.s) != r.ts || !is_fluid(b.type(r.c))) continue;
+    const int i = r.i;
+    const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
+    double f, mom[3];
+    if (r.ts == kFreeSlipWall && is_fluid(b.type(r.sm))) {
+      f = a[r.im * n + r.sm];
+      const double g = f - kW[i] * p.rho_gas;
+      mom[0] = g * (kCx[r.im] - cin[0]);
+      mom[1] = g * (kCy[r.im] - cin[1]);
+      mom[2] = g * (kCz[r.im] - cin[2]);
+    } else {
+      const double out_pop = a[r.io * n + r.c];
+      f = out_pop;
+      const double g = -(out_pop + f) + 2.0 * kW[i] * p.rho_gas;
+      for (int d = 0; d < 3; ++d) mom[d] = g * cin[d];
+    }
+    a[i * n + r.s] = f;
+    for (int d = 0; d < 3; ++d) ff[r.face[d]] += mom[d];
+    any = true;
   }
   return any;
 }
@@ -559,6 +611,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   static thread_local std::vector<unsigned char> row_has_ff;
   row_ff.resize(18 * static_cast<std::size_t>(e.y) * e.z);
   row_has_ff.assign(static_cast<std::size_t>(e.y) * e.z, 0);
+  if (b.wall_link_rows.empty()) build_wall_links(b);
   double *rff = row_ff.data();    // thread_local: the loop's threads use these pointers
   unsigned char *rhf = row_has_ff.data();
   const Int3 off = b.offset();
@@ -635,7 +688,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
         const std::size_t ri = static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z;
         double *rf = rff + 18 * ri;
         for (int k = 0; k < 18; ++k) rf[k] = 0.0;
-        rhf[ri] = prefill_row_walls(b, pa, y, z, p, rf);
+        rhf[ri] = prefill_row_walls(b, pa, ri, p, rf);
       }
       bool whole = row_ctr[rc];
       for (int dz = 0; dz < 3; ++dz)
