@@ -17,6 +17,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 // The per-pair functions are forced inline into the pair style's loop: called out of line,
 // the 160-byte PairOutput is zeroed and returned through memory on every pair (perf showed
@@ -805,14 +808,18 @@ struct AtomArrays {
 // Pairs of one block: the two atoms of each pair (inputs, filled by the caller) and, per pair,
 // the gap h, the beyond-contact force f on atom i and the torques t1, t2 (repulsion +
 // lubrication: what evaluate_pair has before the contact part) and the repulsion energy
-// (outputs, structure of arrays). The kernel loads the atoms' data itself (gathers), so
-// filling a block costs two stores per pair.
+// (outputs, structure of arrays). The caller stores the atoms and d = x_i - x_j of each pair
+// (five stores); the kernel stages the velocities and spins itself (stage_block_inputs).
 struct PairBlock {
   static constexpr int kSize = 64;
   alignas(64) int i[kSize], j[kSize];
   // d = x_i - x_j (input): the caller has it from its distance check, and three stores
   // there are cheaper than six gathers of x here
   alignas(64) double dx[kSize], dy[kSize], dz[kSize];
+  // u = v_i - v_j, omega_i, omega_j: filled by stage_block_inputs at the start of
+  // evaluate_block, so that its vector loop reads them contiguously
+  alignas(64) double ux[kSize], uy[kSize], uz[kSize];
+  alignas(64) double w1x[kSize], w1y[kSize], w1z[kSize], w2x[kSize], w2y[kSize], w2z[kSize];
   alignas(64) double h[kSize];
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
   alignas(64) double t1x[kSize], t1y[kSize], t1z[kSize], t2x[kSize], t2y[kSize], t2z[kSize];
@@ -834,16 +841,81 @@ struct BlockPairInput {
 LBFS_SUSP_INLINE BlockPairInput block_pair_input(const AtomArrays &at, const PairBlock &b,
                                                  int p)
 {
-  const int i = b.i[p], j = b.j[p];
-  const double *const v = at.v, *const w = at.omega;
   BlockPairInput in;
   in.d = {b.dx[p], b.dy[p], b.dz[p]};
-  in.u = {v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]};
-  in.w1 = {w[3 * i], w[3 * i + 1], w[3 * i + 2]};
-  in.w2 = {w[3 * j], w[3 * j + 1], w[3 * j + 2]};
-  in.a1 = at.radius[i];
-  in.a2 = at.radius[j];
+  in.u = {b.ux[p], b.uy[p], b.uz[p]};
+  in.w1 = {b.w1x[p], b.w1y[p], b.w1z[p]};
+  in.w2 = {b.w2x[p], b.w2y[p], b.w2z[p]};
+  in.a1 = at.radius[b.i[p]];
+  in.a2 = at.radius[b.j[p]];
   return in;
+}
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+namespace detail {
+// the three components of a[3 idx[k] + c], k = 0..7, as three vectors: eight 3-double loads
+// (masked, so the last atom's row never reads past the array) and a 4 x 8 transpose in
+// registers; gathers (three per vector, eight loads each) were a third of the kernel's time
+LBFS_SUSP_INLINE void load_rows3(const double *a, const int *idx, __m512d &c0, __m512d &c1,
+                                 __m512d &c2)
+{
+  auto pair = [&](int k) {
+    // (no _mm512_insertf64x4: GCC 12's header trips -Wmaybe-uninitialized with it)
+    return _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x7, a + 3 * idx[k]), 0xf0,
+                                       _mm256_maskz_loadu_pd(0x7, a + 3 * idx[k + 1]));
+  };
+  const __m512d z01 = pair(0), z23 = pair(2), z45 = pair(4), z67 = pair(6);
+  const __m512i ixy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
+  const __m512i iz = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
+  const __m512d t0 = _mm512_permutex2var_pd(z01, ixy, z23);    // x0..x3 y0..y3
+  const __m512d t1 = _mm512_permutex2var_pd(z01, iz, z23);     // z0..z3
+  const __m512d t2 = _mm512_permutex2var_pd(z45, ixy, z67);    // x4..x7 y4..y7
+  const __m512d t3 = _mm512_permutex2var_pd(z45, iz, z67);     // z4..z7
+  const __m512i lo = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i hi = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  c0 = _mm512_permutex2var_pd(t0, lo, t2);
+  c1 = _mm512_permutex2var_pd(t0, hi, t2);
+  c2 = _mm512_permutex2var_pd(t1, lo, t3);
+}
+}    // namespace detail
+#endif
+
+// u = v_i - v_j, omega_i and omega_j of pairs [0, n) of b into its arrays (the same
+// subtraction as evaluate_pair's u, so the same bits)
+LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int n)
+{
+  const double *const v = at.v, *const w = at.omega;
+  int p = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  for (; p + 8 <= n; p += 8) {
+    __m512d a0, a1, a2, c0, c1, c2;
+    detail::load_rows3(v, b.i + p, a0, a1, a2);
+    detail::load_rows3(v, b.j + p, c0, c1, c2);
+    _mm512_store_pd(b.ux + p, _mm512_sub_pd(a0, c0));
+    _mm512_store_pd(b.uy + p, _mm512_sub_pd(a1, c1));
+    _mm512_store_pd(b.uz + p, _mm512_sub_pd(a2, c2));
+    detail::load_rows3(w, b.i + p, a0, a1, a2);
+    _mm512_store_pd(b.w1x + p, a0);
+    _mm512_store_pd(b.w1y + p, a1);
+    _mm512_store_pd(b.w1z + p, a2);
+    detail::load_rows3(w, b.j + p, c0, c1, c2);
+    _mm512_store_pd(b.w2x + p, c0);
+    _mm512_store_pd(b.w2y + p, c1);
+    _mm512_store_pd(b.w2z + p, c2);
+  }
+#endif
+  for (; p < n; ++p) {
+    const int i = b.i[p], j = b.j[p];
+    b.ux[p] = v[3 * i] - v[3 * j];
+    b.uy[p] = v[3 * i + 1] - v[3 * j + 1];
+    b.uz[p] = v[3 * i + 2] - v[3 * j + 2];
+    b.w1x[p] = w[3 * i];
+    b.w1y[p] = w[3 * i + 1];
+    b.w1z[p] = w[3 * i + 2];
+    b.w2x[p] = w[3 * j];
+    b.w2y[p] = w[3 * j + 1];
+    b.w2z[p] = w[3 * j + 2];
+  }
 }
 
 // lubrication_gap_terms without branches, the logarithm from Math. GCC 12 does not vectorise
@@ -886,9 +958,10 @@ inline void evaluate_block_form(const PairConstants &c, const AtomArrays &at, Pa
   const double rcut = c.repulsion.enabled ? c.repulsion.cut : -inf;
   const double fr = c.repulsion.fr, lambda = c.repulsion.lambda;
   const double inv_lambda = c.inv_lambda;
+  stage_block_inputs(at, b, n);
   // One loop: split into four (positions, gap functions, resistances, forces, intermediate
-  // values through L1) it was measured no faster; the gathers of the atoms' data (about a
-  // third of its time) and the multiplications bound it, not the chain latency.
+  // values through L1) it was measured no faster. Its inputs come from contiguous arrays
+  // (d from the caller, u and the spins staged above) except the two radii (gathers).
   LBFS_BLOCK_LOOP
   for (int p = 0; p < n; ++p) {
     const BlockPairInput in = block_pair_input(at, b, p);

@@ -861,6 +861,43 @@ TEST(SuspensionBlock, VectorisedBlockMatchesEvaluatePair)
               n, t, l, worst);
 }
 
+TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
+{
+  // stage_block_inputs (AVX-512: row loads and a transpose per eight pairs, scalar tail)
+  // against the plain expressions, bitwise, for random atom pairs (repeated atoms, any order)
+  // and every fill of a block; the last atom's row ends the arrays exactly
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> uni(-3.0, 3.0);
+  const int natoms = 157;
+  std::vector<double> v(3 * natoms), w(3 * natoms), rads(natoms, 1.0), x(3 * natoms, 0.0);
+  for (double &q : v) q = uni(rng);
+  for (double &q : w) q = uni(rng);
+  AtomArrays at;
+  at.x = x.data();
+  at.v = v.data();
+  at.omega = w.data();
+  at.radius = rads.data();
+  std::uniform_int_distribution<int> pick(0, natoms - 1);
+  PairBlock b;
+  for (int n = 1; n <= PairBlock::kSize; ++n) {
+    for (int p = 0; p < n; ++p) {
+      b.i[p] = (p % 5 == 0) ? natoms - 1 : pick(rng);
+      b.j[p] = (p % 7 == 3) ? natoms - 1 : pick(rng);
+    }
+    stage_block_inputs(at, b, n);
+    for (int p = 0; p < n; ++p) {
+      const int i = b.i[p], j = b.j[p];
+      ASSERT_TRUE(b.ux[p] == v[3 * i] - v[3 * j] && b.uy[p] == v[3 * i + 1] - v[3 * j + 1] &&
+                  b.uz[p] == v[3 * i + 2] - v[3 * j + 2])
+          << n << " " << p;
+      ASSERT_TRUE(b.w1x[p] == w[3 * i] && b.w1y[p] == w[3 * i + 1] && b.w1z[p] == w[3 * i + 2])
+          << n << " " << p;
+      ASSERT_TRUE(b.w2x[p] == w[3 * j] && b.w2y[p] == w[3 * j + 1] && b.w2z[p] == w[3 * j + 2])
+          << n << " " << p;
+    }
+  }
+}
+
 TEST(SuspensionBlock, LogAndExpWithinOneUlpOfLibm)
 {
   // log over the arguments the kernel sees: h~ in [delta, reach] (subtracted form) and
