@@ -153,6 +153,13 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   for (int x0 = 0; x0 < nx;) {
     const int len = x0 == 0 && head ? head : std::min(kW8, nx - x0);
     V f[kQ];
+    // 38 streams are more than the hardware prefetcher keeps ahead of on one core (without the
+    // collision the same loop runs ~1.4x faster: memory and arithmetic barely overlap). Ask for
+    // the source lines 12 vectors ahead (along the row, then into the next one). Measured on a
+    // loaded machine: periodic box 44 -> 46 %, sloshing tank 27 -> 31 % of the bound; distances
+    // of 8 and 32 vectors did no better. A prefetch past the end of an array cannot fault.
+#pragma GCC unroll 19
+    for (int i = 0; i < kQ; ++i) __builtin_prefetch(src[i] + x0 + 96, 0, 3);
     if (len == kW8) {
 #pragma GCC unroll 19
       for (int i = 0; i < kQ; ++i) __builtin_memcpy(&f[i], src[i] + x0, sizeof(V));
