@@ -275,19 +275,35 @@ const DirTable kDirs;
 
 // Momentum to a box wall: each component goes to the face of its axis if the source lies
 // beyond that face, else to the first face the source lies beyond (edges are split by axis).
-inline void add_face(double *face_force, int mask_out, const int gs[3], const double mom[3])
+// Returns the face-force slot (3 * face + component) of component d.
+inline int face_slot(int mask_out, const int gs[3], int d)
 {
   int first = -1;
-  for (int d = 0; d < 3; ++d)
-    if (mask_out & (1 << d)) {
-      first = d;
+  for (int k = 0; k < 3; ++k)
+    if (mask_out & (1 << k)) {
+      first = k;
       break;
     }
-  for (int d = 0; d < 3; ++d) {
-    const int ax = (mask_out & (1 << d)) ? d : first;
-    const int side = gs[ax] < 0 ? 0 : 1;
-    face_force[3 * (2 * ax + side) + d] += mom[d];
-  }
+  const int ax = (mask_out & (1 << d)) ? d : first;
+  return 3 * (2 * ax + (gs[ax] < 0 ? 0 : 1)) + d;
+}
+inline void add_face(double *face_force, int mask_out, const int gs[3], const double mom[3])
+{
+  for (int d = 0; d < 3; ++d) face_force[face_slot(mask_out, gs, d)] += mom[d];
+}
+
+// Free slip: the population entering through a link in direction i from a wall ghost beyond
+// the faces in `outside` comes, by specular reflection over the free-slip axes, from the cell
+// at offset m of the receiver, in direction *im.
+inline void free_slip_mirror(const DomainSpec &dom, int outside, const int gs[3], int i, int *im, int m[3])
+{
+  int mask = 0;
+  for (int d = 0; d < 3; ++d)
+    if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip) mask |= 1 << d;
+  *im = kDirs.flip[mask][i];
+  m[0] = (mask & 1) ? 0 : -kCx[i];
+  m[1] = (mask & 2) ? 0 : -kCy[i];
+  m[2] = (mask & 4) ? 0 : -kCz[i];
 }
 
 // Axes (bit d) along which global cell gs lies beyond a wall face. Beyond a periodic face the
@@ -304,8 +320,8 @@ inline bool is_box_wall_type(std::uint8_t t) { return t == kNoSlipWall || t == k
 
 // A link into fluid cell c (local lx, ly, lz) in direction i from a static box-wall cell of type
 // ts beyond the faces in `outside` (global coordinates gs): the population that enters c and the
-// gauge momentum the link gives the wall. general_cell and prefill_box_walls both use it, so a
-// cell gets the same value whichever path it takes.
+// gauge momentum the link gives the wall. general_cell uses it; prefill_row_walls computes the
+// same from the link list of build_wall_links, so a cell gets the same value either way.
 struct WallLink {
   double f = 0.0;
   double mom[3] = {0, 0, 0};
@@ -322,14 +338,9 @@ inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, in
   WallLink w;
   if (ts == kFreeSlipWall) {
     // Specular reflection: mirror the free-slip axes back onto our own plane.
-    const DomainSpec &dom = b.domain();
-    int mask = 0;
-    for (int d = 0; d < 3; ++d)
-      if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip)
-        mask |= 1 << d;
-    const int im = kDirs.flip[mask][i];
-    const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i], mz = (mask & 4) ? 0 : -kCz[i];
-    const std::size_t sm = b.index(lx + mx, ly + my, lz + mz);
+    int im, m[3];
+    free_slip_mirror(b.domain(), outside, gs, i, &im, m);
+    const std::size_t sm = b.index(lx + m[0], ly + m[1], lz + m[2]);
     if (is_fluid(b.type(sm))) {
       w.f = a[im * n + sm];
       w.mirrored = true;
@@ -393,24 +404,13 @@ void build_wall_links(Block &b)
       r.io = static_cast<std::uint8_t>(opposite(i));
       r.im = r.i;
       r.ts = ts;
-      if (ts == kFreeSlipWall) {    // the mirror of box_wall_link
-        int mask = 0;
-        for (int d = 0; d < 3; ++d)
-          if ((outside & (1 << d)) && dom.faces[2 * d + (gs[d] < 0 ? 0 : 1)] == FaceType::kFreeSlip) mask |= 1 << d;
-        r.im = static_cast<std::uint8_t>(kDirs.flip[mask][i]);
-        const int mx = (mask & 1) ? 0 : -kCx[i], my = (mask & 2) ? 0 : -kCy[i], mz = (mask & 4) ? 0 : -kCz[i];
-        r.sm = b.index(x + mx, y + my, z + mz);
+      if (ts == kFreeSlipWall) {    // as box_wall_link
+        int im, mo[3];
+        free_slip_mirror(dom, outside, gs, i, &im, mo);
+        r.im = static_cast<std::uint8_t>(im);
+        r.sm = b.index(x + mo[0], y + mo[1], z + mo[2]);
       }
-      int first = -1;    // the face each momentum component goes to, as add_face
-      for (int d = 0; d < 3; ++d)
-        if (outside & (1 << d)) {
-          first = d;
-          break;
-        }
-      for (int d = 0; d < 3; ++d) {
-        const int ax = (outside & (1 << d)) ? d : first;
-        r.face[d] = static_cast<std::uint8_t>(3 * (2 * ax + (gs[ax] < 0 ? 0 : 1)) + d);
-      }
+      for (int d = 0; d < 3; ++d) r.face[d] = static_cast<std::uint8_t>(face_slot(outside, gs, d));
       b.wall_links.push_back(r);
     }
   };
@@ -527,7 +527,7 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     const int outside = outside_axes(dom, gs);
     const double cin[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
     if (outside && is_box_wall_type(ts)) {
-      // The link's face force is counted by prefill_box_walls (same value, same function).
+      // The link's face force is counted by prefill_row_walls (same value).
       const WallLink w = box_wall_link(b, a, c, lx, ly, lz, i, ts, outside, gs, p);
       f[i] = w.f;
       // Through the mirror this is a fluid link between c and the mirror cell: track its mass
