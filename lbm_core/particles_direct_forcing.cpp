@@ -10,7 +10,6 @@
 
 namespace lbfs {
 
-using namespace d3q19;
 using particles::cross;
 
 // Node lists run along rows of a sphere, a new row every ~10 entries, each somewhere else in
