@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # All benchmarks (`make bench`): lbm_core MLUPS against this machine's STREAM bound (cases a, b
-# and the coupled tank c), then the pair style against stock gran/hooke/history. Never part of the tests. Quiet machine wanted:
-# the load average is printed with each result. Results belong in docs/performance.md.
+# and the coupled tank c), then the pair style against stock gran/hooke/history. Never part of
+# the tests. Quiet machine wanted: the load average is printed with each result. Results belong
+# in docs/performance.md.
 #   bash bench/run.sh [build-dir]     environment: OMP_NUM_THREADS (default: all cores)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
