@@ -40,6 +40,15 @@ struct KernelStats {
 // reverse_add(kSolidForce) afterwards).
 KernelStats stream_collide(Block &b, const KernelParams &p);
 
+// Two time steps in place on the current grid (no second grid, 19 streams per sweep instead of
+// 38), for the case pair_step_applies() accepts: one block, periodic in every
+// direction, every interior cell liquid, no node force, direct forcing or moving solids. The
+// result equals two calls of stream_collide (each followed by a PDF exchange) bit for bit; the
+// grid holds the standard post-collision state afterwards, and the ghosts are unspecified (exchange
+// before anything reads them). Returns the second step's stats, *first (optional) the first's.
+bool pair_step_applies(const Block &b);
+KernelStats stream_collide_pair(Block &b, const KernelParams &p, KernelStats *first = nullptr);
+
 // Sets kNoGasNb / kNoLiquidNb on interior interface cells from the neighbours' types.
 // active_rows (optional, one byte per interior row y + e.y z): rows without interface cells
 // may be marked 0 and are skipped.

@@ -11,6 +11,27 @@ LiquidStepper::LiquidStepper(Fluid &fluid, StepHooks hooks) : fluid_(fluid), hoo
     throw Error("lbfs::LiquidStepper: the fluid has interface cells; use FreeSurfaceStepper");
 }
 
+void LiquidStepper::advance(int nsteps)
+{
+  std::vector<Block> &blocks = fluid_.blocks();
+  const bool pairs = !hooks_.before_stream && !hooks_.after_stream && blocks.size() == 1 &&
+                     nsteps >= 2 && pair_step_applies(blocks[0]);
+  int done = 0;
+  if (pairs) {
+    kp_ = make_kernel_params(fluid_.params(), false);
+    for (; done + 2 <= nsteps; done += 2) {
+      KernelStats first;
+      const KernelStats second = stream_collide_pair(blocks[0], kp_, &first);
+      step_stats(fluid_, first);    // checks the intermediate step as well
+      stats_ = step_stats(fluid_, second);
+      step_ += 2;
+      stats_.step = step_;
+    }
+    if (done > 0) fluid_.halo().exchange_streamed_pdfs();    // ghosts for the next pull
+  }
+  for (; done < nsteps; ++done) step();
+}
+
 void LiquidStepper::step()
 {
   kp_ = make_kernel_params(fluid_.params(), false);    // gravity may have changed

@@ -38,7 +38,12 @@ StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp)
   for (Block &b : fluid.blocks()) ks.add(stream_collide(b, kp));
   for (Block &b : fluid.blocks()) b.swap_pdf();
   if (fluid.has_moving_solids()) halo.reverse_add(Field::kSolidForce);
+  return step_stats(fluid, ks);
+}
 
+StepStats step_stats(Fluid &fluid, const KernelStats &ks)
+{
+  HaloExchange &halo = fluid.halo();
   double red[23];
   red[0] = ks.liquid_mass + ks.interface_mass + fluid.excess_pool();
   for (int k = 0; k < 18; ++k) red[1 + k] = ks.face_force[k];

@@ -35,5 +35,8 @@ KernelParams make_kernel_params(const FluidParams &p, bool thurey);
 // Stage "stream-collide" of all blocks, then swap grids; returns reduced stats and throws
 // UnstableError on a non-finite or too fast cell.
 StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp);
+// The step's StepStats from the kernels' stats summed over this process's blocks: reduces over
+// processes and throws (naming the first bad cell) if the fluid went non-finite or too fast.
+StepStats step_stats(Fluid &fluid, const KernelStats &ks);
 
 }    // namespace lbfs

@@ -49,12 +49,20 @@ struct Rate {
   double cpu = 0.0;     // MLUPS per CPU-second of this process / threads (shows contention)
 };
 
+// LiquidStepper::advance runs pairs of steps in place where it can (the periodic box);
+// the free-surface stepper has step() only.
+inline void run(LiquidStepper &st, int steps) { st.advance(steps); }
+inline void run(FreeSurfaceStepper &st, int steps)
+{
+  for (int s = 0; s < steps; ++s) st.step();
+}
+
 template <class Stepper> Rate mlups(Stepper &st, int steps, long long cells, int threads)
 {
-  for (int s = 0; s < 3; ++s) st.step();    // warm-up: page faults, caches
+  run(st, 4);    // warm-up: page faults, caches
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
-  for (int s = 0; s < steps; ++s) st.step();
+  run(st, steps);
   const double wall = seconds_since(t0), cpu = cpu_seconds() - c0;
   const double work = static_cast<double>(cells) * steps / 1e6;
   return {work / wall, work / (cpu / threads)};
@@ -121,9 +129,9 @@ int main(int argc, char **argv)
         });
         LiquidStepper st(*fluid);
         const Rate r = mlups(st, steps, Int3{n, n, n}.volume(), threads);
-        std::printf("  (a) periodic %d^3 liquid box, TRT: %.1f MLUPS = %.1f %% of the bound "
-                    "(%.1f MLUPS per CPU-second per thread)\n",
-                    n, r.wall, 100.0 * r.wall / bound, r.cpu);
+        std::printf("  (a) periodic %d^3 liquid box, TRT (LiquidStepper::advance, in-place pairs: %s): %.1f MLUPS = "
+                    "%.1f %% of the bound (%.1f MLUPS per CPU-second per thread)\n",
+                    n, pair_step_applies(fluid->blocks()[0]) ? "yes" : "no", r.wall, 100.0 * r.wall / bound, r.cpu);
       }
       {
         p.gravity = {0.0, 0.0, -1e-4};

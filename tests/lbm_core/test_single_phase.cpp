@@ -1,6 +1,7 @@
 // Single-phase physics of lbm_core: Poiseuille (analytic profile, second-order convergence),
 // shear-wave decay (viscosity), free-slip walls, input validation, instability reporting.
 
+#include "lbm_core/kernels.h"
 #include "lbm_core/liquid_stepper.h"
 #include "test_util.h"
 
@@ -185,6 +186,64 @@ TEST(ClosedBox, MomentumLostEqualsWallForces)
   std::printf("[ measured ] closed box: |dP + F_walls| <= %.2e (largest wall force %.2e)\n", worst, scale);
   EXPECT_GT(scale, 1e-3);       // the walls do take momentum
   EXPECT_LT(worst, 1e-13);      // round-off of sums over 1368 cells of O(1e-2) terms
+}
+
+TEST(PairStep, InPlaceStepsEqualTwoGridStepsBitwise)
+{
+  // LiquidStepper::advance runs pairs of steps in place on one grid (stream_collide_pair);
+  // the populations it pulls and the collision are those of step(), so after 7 steps (3 pairs
+  // and one ordinary step) every PDF must be bitwise the same as after 7 calls of step().
+  // Row lengths 20 (vectors of 8 + 8 + 4), 5 (one partial vector holding both row ends), 8 and
+  // 1 (a cell that is its own x neighbour); TRT with a body force.
+  FluidParams p;
+  p.tau = 0.62;
+  p.gravity = {1e-5, -2e-6, 3e-6};
+  auto init = [](Int3 c) {
+    CellInit ci;
+    ci.rho = 1.0 + 0.01 * std::cos(0.3 * c.x + 0.5 * c.z);
+    ci.u = {0.03 * std::sin(0.7 * c.y), 0.02 * std::cos(0.4 * c.x + 0.2 * c.z), 0.01 * std::sin(0.9 * c.z + c.x)};
+    return ci;
+  };
+  for (const Int3 size : {Int3{20, 12, 9}, Int3{5, 6, 7}, Int3{8, 3, 4}, Int3{1, 5, 3}}) {
+    const DomainSpec d = box(size.x, size.y, size.z, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic);
+    auto one = Fluid::make_local(d, p), two = Fluid::make_local(d, p);
+    one->initialize(init);
+    two->initialize(init);
+    ASSERT_TRUE(pair_step_applies(one->blocks()[0]));
+    LiquidStepper s1(*one), s2(*two);
+    s1.advance(7);
+    for (int k = 0; k < 7; ++k) s2.step();
+    const Block &b1 = one->blocks()[0], &b2 = two->blocks()[0];
+    const Int3 e = b1.extent();
+    long long differ = 0;
+    double worst = 0.0;
+    for (int z = 0; z < e.z; ++z)
+      for (int y = 0; y < e.y; ++y)
+        for (int x = 0; x < e.x; ++x)
+          for (int i = 0; i < d3q19::kQ; ++i) {
+            const double f1 = b1.f(i, b1.index(x, y, z)), f2 = b2.f(i, b2.index(x, y, z));
+            differ += f1 != f2;
+            worst = std::max(worst, std::abs(f1 - f2));
+          }
+    std::printf("[ measured ] %dx%dx%d: in-place pairs vs two grids after 7 steps: %lld of %lld PDFs differ (max %.1e)\n",
+                e.x, e.y, e.z, differ, 19LL * e.x * e.y * e.z, worst);
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(s1.stats().step, 7);
+    EXPECT_NEAR(s1.stats().mass, s2.stats().mass, 1e-12 * s2.stats().mass);    // sums in another order
+    EXPECT_EQ(s1.stats().max_velocity, s2.stats().max_velocity);
+    // The ghosts are usable afterwards: one more ordinary step on both stays identical.
+    s1.step();
+    s2.step();
+    EXPECT_EQ(one->sample({0, 1, 2}).u[0], two->sample({0, 1, 2}).u[0]);
+  }
+  // Not applicable: a wall face, or a node force.
+  auto walled = Fluid::make_local(box(8, 8, 8, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  walled->initialize(init);
+  EXPECT_FALSE(pair_step_applies(walled->blocks()[0]));
+  walled = Fluid::make_local(box(8, 8, 8, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  walled->initialize(init);
+  walled->enable_node_force();
+  EXPECT_FALSE(pair_step_applies(walled->blocks()[0]));
 }
 
 TEST(Obstacles, ChannelOfObstacleCellsMatchesWallFaces)
