@@ -40,6 +40,17 @@ namespace {
 constexpr int RESTART_VERSION = 1;
 constexpr double BIG_MASS = 1e300;
 
+// Newton's third law on atom j of a pair: minus the force on i, plus j's own torque.
+inline void add_to_j(double *f, double *torque, int j, const sus::PairOutput &o)
+{
+  f[3 * j] -= o.f1.x;
+  f[3 * j + 1] -= o.f1.y;
+  f[3 * j + 2] -= o.f1.z;
+  torque[3 * j] += o.t2.x;
+  torque[3 * j + 1] += o.t2.y;
+  torque[3 * j + 2] += o.t2.z;
+}
+
 // allowed names of one slot keyword, from the registration table
 std::string allowed_names(const char *keyword)
 {
@@ -807,14 +818,7 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval()
 
       fi = fi + o.f1;
       ti = ti + o.t1;
-      if (NEWTON_PAIR || j < nlocal) {
-        f[3 * j] -= o.f1.x;
-        f[3 * j + 1] -= o.f1.y;
-        f[3 * j + 2] -= o.f1.z;
-        torque[3 * j] += o.t2.x;
-        torque[3 * j + 1] += o.t2.y;
-        torque[3 * j + 2] += o.t2.z;
-      }
+      if (NEWTON_PAIR || j < nlocal) add_to_j(f, torque, j, o);
       if (EVFLAG)
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z, delx, dely,
                      delz);
@@ -948,14 +952,7 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
       }
       fi = fi + o.f1;
       ti = ti + o.t1;
-      if (NEWTON_PAIR || j < nlocal) {
-        fl[3 * j] -= o.f1.x;
-        fl[3 * j + 1] -= o.f1.y;
-        fl[3 * j + 2] -= o.f1.z;
-        tq[3 * j] += o.t2.x;
-        tq[3 * j + 1] += o.t2.y;
-        tq[3 * j + 2] += o.t2.z;
-      }
+      if (NEWTON_PAIR || j < nlocal) add_to_j(fl, tq, j, o);
       if (EVFLAG)
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, o.energy, 0.0, o.f1.x, o.f1.y, o.f1.z,
                      b.dx[p], b.dy[p], b.dz[p]);
