@@ -193,8 +193,8 @@ TEST(PairStep, InPlaceStepsEqualTwoGridStepsBitwise)
   // LiquidStepper::advance runs pairs of steps in place on one grid (stream_collide_pair);
   // the populations it pulls and the collision are those of step(), so after 7 steps (3 pairs
   // and one ordinary step) every PDF must be bitwise the same as after 7 calls of step().
-  // Row lengths 20 (vectors of 8 + 8 + 4), 5 (one partial vector holding both row ends), 8 and
-  // 1 (a cell that is its own x neighbour); TRT with a body force.
+  // Row lengths 20 (vectors of 8 + 8 + 4), 5 (one partial vector holding both row ends), 8,
+  // 1 (a cell that is its own x neighbour) and 40; TRT with a body force.
   FluidParams p;
   p.tau = 0.62;
   p.gravity = {1e-5, -2e-6, 3e-6};
@@ -204,7 +204,8 @@ TEST(PairStep, InPlaceStepsEqualTwoGridStepsBitwise)
     ci.u = {0.03 * std::sin(0.7 * c.y), 0.02 * std::cos(0.4 * c.x + 0.2 * c.z), 0.01 * std::sin(0.9 * c.z + c.x)};
     return ci;
   };
-  for (const Int3 size : {Int3{20, 12, 9}, Int3{5, 6, 7}, Int3{8, 3, 4}, Int3{1, 5, 3}}) {
+  // 40 x 20 x 50 is big enough for the OpenMP loops to split it among threads.
+  for (const Int3 size : {Int3{20, 12, 9}, Int3{5, 6, 7}, Int3{8, 3, 4}, Int3{1, 5, 3}, Int3{40, 20, 50}}) {
     const DomainSpec d = box(size.x, size.y, size.z, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic);
     auto one = Fluid::make_local(d, p), two = Fluid::make_local(d, p);
     one->initialize(init);
