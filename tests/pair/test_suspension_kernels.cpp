@@ -603,14 +603,12 @@ PairOutput evaluate_pair(const PairModel &m, const PairInput &in, double mu_f, d
 
 }    // namespace original
 
-TEST(SuspensionKernel, OptimisedPathMatchesOriginalTranscription)
+// The sub-model combination number `variant` (bits 0-5) of the kernel comparisons below:
+// normal law, damping, tangential damping, rolling, lubrication form and regularisation; the
+// callers choose the repulsion.
+namespace {
+PairModel model_variant(int variant)
 {
-  std::mt19937_64 rng(20211029);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0), rad(1.0, 4.5), gap(-0.05, 0.9);
-  auto rvec = [&](double s) { return Vec3{s * uni(rng), s * uni(rng), s * uni(rng)}; };
-  int cases = 0, touching = 0, lubricated = 0;
-  double worst = 0.0;
-  for (int variant = 0; variant < 64; ++variant) {
     PairModel m = authors_contact();
     m.normal.model = (variant & 1) ? NormalModel::Hertz : NormalModel::Hooke;
     if (variant & 2) {
@@ -629,6 +627,19 @@ TEST(SuspensionKernel, OptimisedPathMatchesOriginalTranscription)
     m.lubrication.reg = (variant & 32) ? LubRegularisation::Shift : LubRegularisation::Max;
     m.lubrication.in_contact = (variant % 3) != 0;
     m.lubrication.prefactor = 0.37;
+  return m;
+}
+}    // namespace
+
+TEST(SuspensionKernel, OptimisedPathMatchesOriginalTranscription)
+{
+  std::mt19937_64 rng(20211029);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0), rad(1.0, 4.5), gap(-0.05, 0.9);
+  auto rvec = [&](double s) { return Vec3{s * uni(rng), s * uni(rng), s * uni(rng)}; };
+  int cases = 0, touching = 0, lubricated = 0;
+  double worst = 0.0;
+  for (int variant = 0; variant < 64; ++variant) {
+    PairModel m = model_variant(variant);
     m.repulsion.enabled = (variant % 5) != 0;
     m.repulsion.fr = 1.0;
     m.repulsion.lambda = 1e-3;
@@ -707,24 +718,7 @@ double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub
   auto rvec = [&](double s) { return Vec3{s * uni(rng), s * uni(rng), s * uni(rng)}; };
   double worst = 0.0;
   for (int variant = 0; variant < 128; ++variant) {
-    PairModel m = authors_contact();
-    m.normal.model = (variant & 1) ? NormalModel::Hertz : NormalModel::Hooke;
-    if (variant & 2) {
-      m.normal.damping = DampingModel::Restitution;
-      m.normal.damp = 0.3;
-      m.normal.model = NormalModel::Hooke;
-    }
-    m.tangential.gammat = (variant & 4) ? 5.0 : 0.0;
-    if (variant & 8) {
-      m.rolling.enabled = true;
-      m.rolling.kr = 100.0;
-      m.rolling.gammar = 1.0;
-      m.rolling.mur = 0.1;
-    }
-    m.lubrication = authors_lubrication((variant & 16) ? LubForm::Full : LubForm::Subtracted);
-    m.lubrication.reg = (variant & 32) ? LubRegularisation::Shift : LubRegularisation::Max;
-    m.lubrication.in_contact = (variant % 3) != 0;
-    m.lubrication.prefactor = 0.37;
+    PairModel m = model_variant(variant);
     m.lubrication.enabled = !(variant & 64);
     m.repulsion.enabled = (variant & 64) || (variant % 5) != 0;
     m.repulsion.fr = 1.0;
