@@ -307,27 +307,55 @@ inline LubricationConstants lubrication_constants(const LubricationParams &p, do
   return c;
 }
 
-// the one implementation of S_N, L_T, L_R (see above)
-LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms(const LubricationConstants &c, double ell,
-                                                 double h)
+// the libm functions: the scalar path, and the tests' reference for the vectorised block
+struct StdMath {
+  static double log(double x) { return std::log(x); }
+  static double exp(double x) { return std::exp(x); }
+};
+
+// lubrication_gap_terms without branches, the logarithm from Math. GCC 12 does not vectorise
+// a select on a loop-invariant bool, so the form and the regularisation are template
+// parameters, and "off" is a lane-wise comparison h <= off_below (+inf: lubrication disabled,
+// 0: lubrication/contact off, -inf: on everywhere).
+template <class Math, bool FULL, bool SHIFT>
+LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms_select(const LubricationConstants &c,
+                                                                  double off_below, double ell,
+                                                                  double h)
 {
-  LubricationGapTerms g;
-  if (!c.enabled) return g;
-  if (h <= 0.0 && !c.in_contact) return g;
-  const double ht = c.shift ? std::max(h, 0.0) + c.delta : std::max(h, c.delta);
+  const double ht = SHIFT ? std::max(h, 0.0) + c.delta : std::max(h, c.delta);
   const double inv_ht = 1.0 / ht;
-  if (!c.full) {
-    const double lnht = std::log(ht);
+  LubricationGapTerms g;
+  if (!FULL) {
+    const double l = Math::log(ht);
     g.sn = ell * std::max(inv_ht - c.inv_cut_n, 0.0);
-    g.lt = std::max(c.ln_cut_t - lnht, 0.0);
-    g.lr = std::max(c.ln_cut_r - lnht, 0.0);
+    g.lt = std::max(c.ln_cut_t - l, 0.0);
+    g.lr = std::max(c.ln_cut_r - l, 0.0);
   } else {
-    const double l = std::log(ell * inv_ht);
+    const double l = Math::log(ell * inv_ht);
     g.sn = (h < c.cut_n) ? ell * inv_ht : 0.0;
     g.lt = (h < c.cut_t) ? l : 0.0;
     g.lr = (h < c.cut_r) ? l : 0.0;
   }
+  const bool off = h <= off_below;
+  g.sn = off ? 0.0 : g.sn;
+  g.lt = off ? 0.0 : g.lt;
+  g.lr = off ? 0.0 : g.lr;
   return g;
+}
+
+// the one implementation of S_N, L_T, L_R (see above): the branch-free form above with libm's
+// logarithm, so the scalar path and the vectorised block compute the same operations
+LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms(const LubricationConstants &c, double ell,
+                                                           double h)
+{
+  if (!c.enabled) return LubricationGapTerms{};
+  if (h <= 0.0 && !c.in_contact) return LubricationGapTerms{};
+  constexpr double on = -std::numeric_limits<double>::infinity();    // "off" never holds
+  if (c.full)
+    return c.shift ? lubrication_gap_terms_select<StdMath, true, true>(c, on, ell, h)
+                   : lubrication_gap_terms_select<StdMath, true, false>(c, on, ell, h);
+  return c.shift ? lubrication_gap_terms_select<StdMath, false, true>(c, on, ell, h)
+                 : lubrication_gap_terms_select<StdMath, false, false>(c, on, ell, h);
 }
 
 inline LubricationGapTerms lubrication_gap_terms(const LubricationParams &p, double ell, double h)
@@ -794,11 +822,6 @@ struct VecMath {
   }
 };
 
-// the libm functions, for the tests (bitwise equality with evaluate_pair)
-struct StdMath {
-  static double log(double x) { return std::log(x); }
-  static double exp(double x) { return std::exp(x); }
-};
 
 // The per-atom arrays a block reads, flat (LAMMPS's x[0], v[0], omega[0], radius).
 struct AtomArrays {
@@ -916,36 +939,6 @@ LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int
     b.w2y[p] = w[3 * j + 1];
     b.w2z[p] = w[3 * j + 2];
   }
-}
-
-// lubrication_gap_terms without branches, the logarithm from Math. GCC 12 does not vectorise
-// a select on a loop-invariant bool, so the form and the regularisation are template
-// parameters, and "off" is a lane-wise comparison h <= off_below (+inf: lubrication disabled,
-// 0: lubrication/contact off, -inf: on everywhere).
-template <class Math, bool FULL, bool SHIFT>
-LBFS_SUSP_INLINE LubricationGapTerms lubrication_gap_terms_select(const LubricationConstants &c,
-                                                                  double off_below, double ell,
-                                                                  double h)
-{
-  const double ht = SHIFT ? std::max(h, 0.0) + c.delta : std::max(h, c.delta);
-  const double inv_ht = 1.0 / ht;
-  LubricationGapTerms g;
-  if (!FULL) {
-    const double l = Math::log(ht);
-    g.sn = ell * std::max(inv_ht - c.inv_cut_n, 0.0);
-    g.lt = std::max(c.ln_cut_t - l, 0.0);
-    g.lr = std::max(c.ln_cut_r - l, 0.0);
-  } else {
-    const double l = Math::log(ell * inv_ht);
-    g.sn = (h < c.cut_n) ? ell * inv_ht : 0.0;
-    g.lt = (h < c.cut_t) ? l : 0.0;
-    g.lr = (h < c.cut_r) ? l : 0.0;
-  }
-  const bool off = h <= off_below;
-  g.sn = off ? 0.0 : g.sn;
-  g.lt = off ? 0.0 : g.lt;
-  g.lr = off ? 0.0 : g.lr;
-  return g;
 }
 
 template <class Math, bool FULL, bool SHIFT>
