@@ -118,6 +118,15 @@ inline void moments(const V f[kQ], V &rho, V &jx, V &jy, V &jz)
   }
 }
 
+// Velocity with the F/2 shift and the collision of kW8 cells; returns |u|^2.
+inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p)
+{
+  const V inv = 1.0 / rho;
+  const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
+  collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
+  return ux * ux + uy * uy + uz * uz;
+}
+
 // Direct forcing of one cell (or kW8 lanes) inside the collision: with A = sum of the node
 // weights and B = sum of w u_p of the particles covering it (Block::df_coef), u_f the velocity
 // of the collision without the particles, the particles get w rho (u_f - u_p) each and the fluid
@@ -212,10 +221,7 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
           for (int k = 0; k < 4; ++k) dfm[4 * (x0 + l) + k] = mom[k][l];
       }
     }
-    const V inv = 1.0 / rho;
-    const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
-    collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
-    const V u2 = ux * ux + uy * uy + uz * uz;
+    const V u2 = collide_lanes(f, rho, jx, jy, jz, fx, fy, fz, p);
     if (len == kW8) {
       if (aligned) {
 #pragma GCC unroll 19
@@ -281,10 +287,7 @@ void pair_row(double *a, std::size_t n, const std::ptrdiff_t *off, std::size_t b
     V rho, jx, jy, jz;
     moments(f, rho, jx, jy, jz);
     const V fx = V{} + p.force[0], fy = V{} + p.force[1], fz = V{} + p.force[2];
-    const V inv = 1.0 / rho;
-    const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
-    collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
-    const V u2 = ux * ux + uy * uy + uz * uz;
+    const V u2 = collide_lanes(f, rho, jx, jy, jz, fx, fy, fz, p);
     for (int i = 0; i < kQ; ++i) {
       const int o = kPhaseA ? opposite(i) : i;
       store_lanes(src[o] + x0, f[i], len);
