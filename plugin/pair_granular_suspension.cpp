@@ -850,6 +850,57 @@ void PairLBFSGranularSuspension::build_block_classes()
       }
   }
   block_class_valid = 1;
+  flat.ncalls = -1;    // the segments carry the classes
+}
+
+/* ----------------------------------------------------------------------
+   eval_blocked()'s segments: the neighbour list in list order, cut where the block class
+   changes and every PairBlock::kSize pairs
+------------------------------------------------------------------------- */
+
+void PairLBFSGranularSuspension::build_flat_pairs()
+{
+  const int inum = list->inum;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int **const firstneigh = list->firstneigh;
+  const int *const type = atom->type;
+  bigint total = 0;
+  for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
+  if (total > MAXSMALLINT)
+    error->one(FLERR, "Pair granular/suspension: more than {} neighbour pairs on one rank",
+               MAXSMALLINT);
+  flat.i.resize(total);
+  flat.j.resize(total);
+  flat.jj.resize(total);
+  flat.seg_begin.clear();
+  flat.seg_class.clear();
+  constexpr int B = sus::PairBlock::kSize;
+  int k = 0, seg_n = 0, cls_of_seg = -1;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *const clsrow = &block_class[type[i] * ntp1];
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++, k++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int cls = clsrow[type[j]];
+      if (cls != cls_of_seg || seg_n == B) {
+        flat.seg_begin.push_back(k);
+        flat.seg_class.push_back(cls);
+        cls_of_seg = cls;
+        seg_n = 0;
+      }
+      flat.i[k] = i;
+      flat.j[k] = j;
+      flat.jj[k] = jj;
+      seg_n++;
+    }
+  }
+  flat.seg_begin.push_back(k);
+  flat.ncalls = neighbor->ncalls;
+  flat.list = list;
+  flat.inum = inum;
 }
 
 /* ----------------------------------------------------------------------
@@ -881,9 +932,6 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   at.radius = radius;
 
   const int inum = list->inum;
-  const int *const ilist = list->ilist;
-  const int *const numneigh = list->numneigh;
-  int **const firstneigh = list->firstneigh;
   int **const firsttouch = fix_history->firstflag;
   double **const firsthistory = fix_history->firstvalue;
   const sus::PairConstants *const cst = consts.data();
@@ -962,55 +1010,22 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
     carry_ti = ti;
   };
 
-  // Pass 1: the pairs within reach into blocks. Branch-free in the reach test (about one pair
-  // in eight is out of reach, at random, so a branch on it is mispredicted often): every pair
-  // is written to the block and the count advances only for pairs within reach. The rare
-  // events (an out-of-reach pair still flagged as touching, a new block class, a full
-  // block) are the only branches.
-  int nb = 0, cls_of_block = -1;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    int *const touch = firsttouch[i];
-    double *const allhistory = firsthistory[i];
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    const sus::PairConstants *const crow = &cst[itype * ntp];
-    const int *const clsrow = &block_class[itype * ntp];
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
-    const double radi = radius[i];
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double delx = xi - x[3 * j];
-      const double dely = yi - x[3 * j + 1];
-      const double delz = zi - x[3 * j + 2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const sus::PairConstants &c = crow[jtype];
-      const double reach = radi + radius[j] + c.reach;
-      const int in = rsq < reach * reach;
-      if ((in ^ 1) & (touch[jj] != 0)) reset_if_touching(c, touch[jj], &allhistory[nh * jj]);
-      const int cls = clsrow[jtype];
-      if (in & (cls != cls_of_block)) {
-        if (nb) flush(nb, cls_of_block);
-        nb = 0;
-        cls_of_block = cls;
-      }
-      b.i[nb] = i;
-      b.j[nb] = j;
-      b.dx[nb] = delx;
-      b.dy[nb] = dely;
-      b.dz[nb] = delz;
-      bjj[nb] = jj;
-      nb += in;
-      if (nb == B) {
-        flush(nb, cls_of_block);
-        nb = 0;
-      }
-    }
+  // The blocks are the whole neighbour list in list order (build_flat_pairs), so no pass
+  // over the list precedes the kernel: d = x_i - x_j is staged with the velocities, and a
+  // pair beyond reach gets exact zeros from the kernel's selects (it is completed as any open
+  // pair, its history reset if it was touching). That costs the ~12 % of listed pairs out of
+  // reach a kernel lane, against a distance test and six stores for every listed pair.
+  if (flat.ncalls != neighbor->ncalls || flat.list != list || flat.inum != inum)
+    build_flat_pairs();
+  const int nseg = static_cast<int>(flat.seg_class.size());
+  for (int s = 0; s < nseg; s++) {
+    const int begin = flat.seg_begin[s], n = flat.seg_begin[s + 1] - begin;
+    std::memcpy(b.i, &flat.i[begin], n * sizeof(int));
+    std::memcpy(b.j, &flat.j[begin], n * sizeof(int));
+    std::memcpy(bjj, &flat.jj[begin], n * sizeof(int));
+    sus::stage_block_positions(at, b, n);
+    flush(n, flat.seg_class[s]);
   }
-  if (nb) flush(nb, cls_of_block);
   if (carry_i >= 0) {
     f[3 * carry_i] += carry_fi.x;
     f[3 * carry_i + 1] += carry_fi.y;

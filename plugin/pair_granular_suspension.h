@@ -101,6 +101,17 @@ class PairLBFSGranularSuspension : public Pair {
   int block_class_valid = 0;
   void build_block_classes();
   std::unique_ptr<lbfs::suspension::PairBlock> block;    // pair block of eval_blocked()
+  // eval_blocked()'s pairs: the neighbour list flattened, in list order, into segments of at
+  // most PairBlock::kSize pairs of one block class; rebuilt only when the list is
+  struct FlatPairs {
+    std::vector<int> i, j, jj;           // the atoms and j's position in i's list
+    std::vector<int> seg_begin;          // segment s is [seg_begin[s], seg_begin[s + 1])
+    std::vector<int> seg_class;          // its block class
+    bigint ncalls = -1;                  // neighbor->ncalls it was built at (-1: stale)
+    const class NeighList *list = nullptr;
+    int inum = -1;
+  } flat;
+  void build_flat_pairs();
 };
 
 }    // namespace LAMMPS_NS

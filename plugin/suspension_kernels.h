@@ -941,6 +941,31 @@ LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int
   }
 }
 
+// d = x_i - x_j of pairs [0, n) of b into b.dx, b.dy, b.dz (the same subtraction as a pair
+// loop's delx = x[i][0] - x[j][0], so the same bits). For a caller that has no distance test
+// of its own: the pair style's blocks are its whole neighbour list, in list order.
+LBFS_SUSP_INLINE void stage_block_positions(const AtomArrays &at, PairBlock &b, int n)
+{
+  const double *const x = at.x;
+  int p = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  for (; p + 8 <= n; p += 8) {
+    __m512d a0, a1, a2, c0, c1, c2;
+    detail::load_rows3(x, b.i + p, a0, a1, a2);
+    detail::load_rows3(x, b.j + p, c0, c1, c2);
+    _mm512_store_pd(b.dx + p, _mm512_sub_pd(a0, c0));
+    _mm512_store_pd(b.dy + p, _mm512_sub_pd(a1, c1));
+    _mm512_store_pd(b.dz + p, _mm512_sub_pd(a2, c2));
+  }
+#endif
+  for (; p < n; ++p) {
+    const int i = b.i[p], j = b.j[p];
+    b.dx[p] = x[3 * i] - x[3 * j];
+    b.dy[p] = x[3 * i + 1] - x[3 * j + 1];
+    b.dz[p] = x[3 * i + 2] - x[3 * j + 2];
+  }
+}
+
 template <class Math, bool FULL, bool SHIFT>
 inline void evaluate_block_form(const PairConstants &c, const AtomArrays &at, PairBlock &b, int n)
 {

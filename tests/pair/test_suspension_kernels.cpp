@@ -857,15 +857,16 @@ TEST(SuspensionBlock, VectorisedBlockMatchesEvaluatePair)
 
 TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
 {
-  // stage_block_inputs (AVX-512: row loads and a transpose per eight pairs, scalar tail)
-  // against the plain expressions, bitwise, for random atom pairs (repeated atoms, any order)
+  // stage_block_inputs and stage_block_positions (AVX-512: row loads and a transpose per
+  // eight pairs, scalar tail) against the plain expressions, bitwise, for random atom pairs (repeated atoms, any order)
   // and every fill of a block; the last atom's row ends the arrays exactly
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> uni(-3.0, 3.0);
   const int natoms = 157;
-  std::vector<double> v(3 * natoms), w(3 * natoms), rads(natoms, 1.0), x(3 * natoms, 0.0);
+  std::vector<double> v(3 * natoms), w(3 * natoms), rads(natoms, 1.0), x(3 * natoms);
   for (double &q : v) q = uni(rng);
   for (double &q : w) q = uni(rng);
+  for (double &q : x) q = 10.0 * uni(rng);
   AtomArrays at;
   at.x = x.data();
   at.v = v.data();
@@ -879,8 +880,12 @@ TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
       b.j[p] = (p % 7 == 3) ? natoms - 1 : pick(rng);
     }
     stage_block_inputs(at, b, n);
+    stage_block_positions(at, b, n);
     for (int p = 0; p < n; ++p) {
       const int i = b.i[p], j = b.j[p];
+      ASSERT_TRUE(b.dx[p] == x[3 * i] - x[3 * j] && b.dy[p] == x[3 * i + 1] - x[3 * j + 1] &&
+                  b.dz[p] == x[3 * i + 2] - x[3 * j + 2])
+          << n << " " << p;
       ASSERT_TRUE(b.ux[p] == v[3 * i] - v[3 * j] && b.uy[p] == v[3 * i + 1] - v[3 * j + 1] &&
                   b.uz[p] == v[3 * i + 2] - v[3 * j + 2])
           << n << " " << p;
