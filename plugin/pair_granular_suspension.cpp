@@ -855,7 +855,10 @@ void PairLBFSGranularSuspension::build_block_classes()
 
 /* ----------------------------------------------------------------------
    eval_blocked()'s segments: the neighbour list in list order, cut where the block class
-   changes and every PairBlock::kSize pairs
+   changes and every PairBlock::kSize pairs, without the dormant pairs (gap > reach + margin
+   now; their history is reset if they were touching). A dormant pair gets exactly zero force
+   from the kernel, so leaving it out changes no bit of the result, as long as it stays out
+   of reach: flat_pairs_valid() checks that every step.
 ------------------------------------------------------------------------- */
 
 void PairLBFSGranularSuspension::build_flat_pairs()
@@ -864,26 +867,46 @@ void PairLBFSGranularSuspension::build_flat_pairs()
   const int *const ilist = list->ilist;
   const int *const numneigh = list->numneigh;
   int **const firstneigh = list->firstneigh;
+  int **const firsttouch = fix_history->firstflag;
+  double **const firsthistory = fix_history->firstvalue;
   const int *const type = atom->type;
+  const double *const x = atom->x[0];
+  const double *const radius = atom->radius;
+  const int nall = atom->nlocal + atom->nghost;
   bigint total = 0;
   for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
   if (total > MAXSMALLINT)
     error->one(FLERR, "Pair granular/suspension: more than {} neighbour pairs on one rank",
                MAXSMALLINT);
+  // a quarter of the skin: the list itself stays valid until some atom moves skin/2, this
+  // until one moves margin/2 = skin/8 (then rebuilt, one pass over the list)
+  flat.margin = 0.25 * neighbor->skin;
   flat.i.resize(total);
   flat.j.resize(total);
   flat.jj.resize(total);
   flat.seg_begin.clear();
   flat.seg_class.clear();
   constexpr int B = sus::PairBlock::kSize;
+  constexpr double slack = 1.0 + 1e-9;    // far beyond the round-off of the distance
   int k = 0, seg_n = 0, cls_of_seg = -1;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int *const clsrow = &block_class[type[i] * ntp1];
+    const int itype = type[i];
+    const int *const clsrow = &block_class[itype * ntp1];
+    const sus::PairConstants *const crow = &consts[itype * ntp1];
     const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++, k++) {
+    for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
+                   dz = x[3 * i + 2] - x[3 * j + 2];
+      const sus::PairConstants &c = crow[type[j]];
+      const double far = (radius[i] + radius[j] + c.reach + flat.margin) * slack;
+      if (dx * dx + dy * dy + dz * dz > far * far) {
+        int &touch = firsttouch[i][jj];
+        if (touch) reset_if_touching(c, touch, &firsthistory[i][size_history * jj]);
+        continue;
+      }
       const int cls = clsrow[type[j]];
       if (cls != cls_of_seg || seg_n == B) {
         flat.seg_begin.push_back(k);
@@ -895,12 +918,44 @@ void PairLBFSGranularSuspension::build_flat_pairs()
       flat.j[k] = j;
       flat.jj[k] = jj;
       seg_n++;
+      k++;
     }
   }
   flat.seg_begin.push_back(k);
+  flat.x0.assign(x, x + 3 * nall);
+  flat.r0.assign(radius, radius + nall);
   flat.ncalls = neighbor->ncalls;
   flat.list = list;
   flat.inum = inum;
+  flat.nall = nall;
+}
+
+/* ----------------------------------------------------------------------
+   may the flat pairs be used this step? The same list, the same atoms, no radius changed and
+   no atom (local or ghost) more than margin/2 from its position at the build: then a pair's
+   gap shrank by less than the margin, so a dormant pair is still beyond reach.
+------------------------------------------------------------------------- */
+
+bool PairLBFSGranularSuspension::flat_pairs_valid() const
+{
+  if (flat.ncalls != neighbor->ncalls || flat.list != list || flat.inum != list->inum ||
+      flat.nall != atom->nlocal + atom->nghost)
+    return false;
+  const double *const x = atom->x[0];
+  const double *const radius = atom->radius;
+  const double *const x0 = flat.x0.data();
+  const double *const r0 = flat.r0.data();
+  const int nall = flat.nall;
+  double dmax = 0.0;
+  int radius_changed = 0;
+  for (int a = 0; a < nall; a++) {
+    const double dx = x[3 * a] - x0[3 * a], dy = x[3 * a + 1] - x0[3 * a + 1],
+                 dz = x[3 * a + 2] - x0[3 * a + 2];
+    dmax = MAX(dmax, dx * dx + dy * dy + dz * dz);
+    radius_changed |= (radius[a] != r0[a]);
+  }
+  const double half = 0.5 * flat.margin;
+  return !radius_changed && dmax < half * half;
 }
 
 /* ----------------------------------------------------------------------
@@ -931,7 +986,6 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   at.omega = atom->omega[0];
   at.radius = radius;
 
-  const int inum = list->inum;
   int **const firsttouch = fix_history->firstflag;
   double **const firsthistory = fix_history->firstvalue;
   const sus::PairConstants *const cst = consts.data();
@@ -1010,13 +1064,12 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
     carry_ti = ti;
   };
 
-  // The blocks are the whole neighbour list in list order (build_flat_pairs), so no pass
-  // over the list precedes the kernel: d = x_i - x_j is staged with the velocities, and a
-  // pair beyond reach gets exact zeros from the kernel's selects (it is completed as any open
-  // pair, its history reset if it was touching). That costs the ~12 % of listed pairs out of
-  // reach a kernel lane, against a distance test and six stores for every listed pair.
-  if (flat.ncalls != neighbor->ncalls || flat.list != list || flat.inum != inum)
-    build_flat_pairs();
+  // The blocks are the neighbour list in list order without its dormant pairs
+  // (build_flat_pairs), so no pass over the list precedes the kernel: d = x_i - x_j is staged
+  // with the velocities, and a pair that is beyond reach but not dormant gets exact zeros
+  // from the kernel's selects (it is completed as any open pair, its history reset if it was
+  // touching).
+  if (!flat_pairs_valid()) build_flat_pairs();
   const int nseg = static_cast<int>(flat.seg_class.size());
   for (int s = 0; s < nseg; s++) {
     const int begin = flat.seg_begin[s], n = flat.seg_begin[s + 1] - begin;
@@ -1167,8 +1220,13 @@ void PairLBFSGranularSuspension::reset_dt()
 
 double PairLBFSGranularSuspension::memory_usage()
 {
+  const double flat_bytes = sizeof(int) *
+          (flat.i.capacity() + flat.j.capacity() + flat.jj.capacity() +
+           flat.seg_begin.capacity() + flat.seg_class.capacity()) +
+      sizeof(double) * (flat.x0.capacity() + flat.r0.capacity());
   return (double) models.size() *
-      (sizeof(sus::PairModel) + sizeof(sus::PairConstants) + sizeof(sus::PairGeometry));
+      (sizeof(sus::PairModel) + sizeof(sus::PairConstants) + sizeof(sus::PairGeometry)) +
+      flat_bytes + (block ? sizeof(sus::PairBlock) : 0);
 }
 
 double PairLBFSGranularSuspension::atom2cut(int i)

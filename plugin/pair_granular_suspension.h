@@ -102,15 +102,21 @@ class PairLBFSGranularSuspension : public Pair {
   void build_block_classes();
   std::unique_ptr<lbfs::suspension::PairBlock> block;    // pair block of eval_blocked()
   // eval_blocked()'s pairs: the neighbour list flattened, in list order, into segments of at
-  // most PairBlock::kSize pairs of one block class; rebuilt only when the list is
+  // most PairBlock::kSize pairs of one block class; rebuilt when the list is, or when an atom
+  // has moved (or changed radius) enough to bring a left-out pair into reach. Left out
+  // ("dormant") are listed pairs whose gap exceeds the reach by more than `margin`: while no
+  // atom is more than margin/2 from where it was at the build, they cannot interact.
   struct FlatPairs {
     std::vector<int> i, j, jj;           // the atoms and j's position in i's list
     std::vector<int> seg_begin;          // segment s is [seg_begin[s], seg_begin[s + 1])
     std::vector<int> seg_class;          // its block class
+    std::vector<double> x0, r0;          // positions and radii of all atoms at the build
+    double margin = 0.0;
     bigint ncalls = -1;                  // neighbor->ncalls it was built at (-1: stale)
     const class NeighList *list = nullptr;
-    int inum = -1;
+    int inum = -1, nall = -1;
   } flat;
+  bool flat_pairs_valid() const;
   void build_flat_pairs();
 };
 

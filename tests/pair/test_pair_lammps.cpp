@@ -338,6 +338,64 @@ TEST(PairLammps, SingleMatchesCompute)
   EXPECT_LT(max_diff(sum, got.f), 1e-10 * max_abs(got.f));
 }
 
+TEST(PairLammps, LeftOutPairsComeBackWhenTheAtomsApproach)
+{
+  // The blocked loop leaves out listed pairs whose gap exceeds the reach by a quarter of the
+  // skin and takes them back once some atom has moved an eighth of it. Two spheres (a = 1)
+  // start at gap 1.5 with a skin of 3, so that LAMMPS never rebuilds its list while one of
+  // them approaches at constant speed (fix move) to gap 0.3, a step at a time (run 1 pre no:
+  // no reneighbouring). Every step the force must be the kernel's for the current positions:
+  // exactly zero beyond reach, the squeeze force (1e-12 relative: VecMath's logarithm) from
+  // the lubrication cutoff 0.67 on. A pair left out for good would give zero there.
+  Instance lmp("on");
+  for (const char *c :
+       {"units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
+        "comm_modify vel yes", "region box block 0 20 0 20 0 20", "create_box 1 box",
+        "create_atoms 1 single 5.0 10.0 10.0", "create_atoms 1 single 8.5 10.0 10.0",
+        "set atom * diameter 2.0", "set atom * density 1.0",
+        "pair_style granular/suspension viscosity 1.0", "neighbor 3.0 bin",
+        "neigh_modify every 1 delay 0 check yes", "timestep 1e-3", "group mover id 1",
+        "fix mv mover move linear 10.0 0.0 0.0"})
+    lmp.cmd(c);
+  lmp.cmd("pair_coeff * * file " + potdir + "/lbfs_authors.suspension pair");
+  sus::PairModel m;
+  m.lubrication.enabled = true;
+  m.lubrication.prefactor = 3.333e-3;    // delta, cutoffs, form: the file's (the defaults)
+  m.repulsion.enabled = true;
+  m.repulsion.fr = 1.0;
+  m.repulsion.lambda = 1e-3;
+  m.repulsion.cut = 0.02;
+  lmp.cmd("run 0 post no");
+  int lubricated = 0, steps = 0;
+  for (;;) {
+    lmp.cmd("run 1 pre no post no");
+    auto **x = static_cast<double **>(lammps_extract_atom(lmp.h, "x"));
+    auto **v = static_cast<double **>(lammps_extract_atom(lmp.h, "v"));
+    auto **f = static_cast<double **>(lammps_extract_atom(lmp.h, "f"));
+    auto *id = static_cast<int *>(lammps_extract_atom(lmp.h, "id"));
+    const int a = (id[0] == 1) ? 0 : 1, b = 1 - a;
+    sus::PairInput in;
+    in.a1 = in.a2 = 1.0;
+    in.d = {x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]};
+    in.v1 = {v[a][0], v[a][1], v[a][2]};
+    in.v2 = {v[b][0], v[b][1], v[b][2]};
+    const double gap = sus::norm(in.d) - 2.0;
+    if (gap < 0.3) break;
+    const sus::PairOutput want = sus::evaluate_pair(m, in, 1.0, nullptr, 1e-3, false);
+    ++steps;
+    if (gap >= 0.67 + 1e-9) {
+      EXPECT_EQ(f[a][0], 0.0) << "gap " << gap;
+    } else {
+      ++lubricated;
+      ASSERT_GT(std::fabs(want.f1.x), 0.0);
+      EXPECT_NEAR(f[a][0], want.f1.x, 1e-12 * std::fabs(want.f1.x)) << "gap " << gap;
+      EXPECT_NEAR(f[b][0], -want.f1.x, 1e-12 * std::fabs(want.f1.x)) << "gap " << gap;
+    }
+  }
+  EXPECT_GT(steps, 110);         // (1.5 - 0.3) / 0.01 steps
+  EXPECT_GT(lubricated, 30);     // from 0.67 to 0.3
+}
+
 TEST(WallLammps, SphereWallCheckValueForceVectorAndVirial)
 {
   Instance lmp("on");
