@@ -961,11 +961,12 @@ bool PairLBFSGranularSuspension::flat_pairs_valid() const
 /* ----------------------------------------------------------------------
    the pair loop when a model acts beyond contact (lubrication, repulsion): most listed pairs
    then interact, and the per-pair chain distance -> log -> resistances -> forces is latency
-   bound in a scalar loop. So the pairs within reach are gathered into blocks (structure of
-   arrays, across atoms i), the beyond-contact forces of a whole block are computed by the
-   vectorised sus::evaluate_block, and a scalar pass adds the contact part of the touching
-   pairs (sus::contact_forces, as in evaluate_pair), resets the history of the others and
-   scatters the forces in list order (the same order of additions as eval()).
+   bound in a scalar loop. So the listed pairs (less the dormant ones, build_flat_pairs) are
+   taken in blocks (structure of arrays, across atoms i), the beyond-contact forces of a whole
+   block are computed by the vectorised sus::evaluate_block, and a scalar pass adds the
+   contact part of the touching pairs (sus::contact_forces, as in evaluate_pair), resets the
+   history of the others and scatters the forces in list order (the same order of additions
+   as eval()).
 ------------------------------------------------------------------------- */
 
 template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blocked()
@@ -1001,11 +1002,12 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   int carry_i = -1;
   sus::Vec3 carry_fi, carry_ti;
 
-  // Passes 2 and 3 on the n pairs of b, all of block class cls. Everything the pair loop
-  // updates is a local here: captured by reference (through the closure) the running sums and
-  // the array pointers were stored and reloaded on every pair, since the stores into f and
-  // torque might alias them. Not inlined: inlined, the vector kernel's register pressure made
-  // pass 1 below keep its loop invariants on the stack.
+  // The kernel and pass 3 on the n pairs of b, all of block class cls. Everything the pair
+  // loop updates is a local here: captured by reference (through the closure) the running
+  // sums and the array pointers were stored and reloaded on every pair, since the stores into
+  // f and torque might alias them. Not inlined: inlined, the vector kernel's register pressure
+  // made the loop around it keep its invariants on the stack (measured with the former
+  // distance pass there).
   auto flush = [&](const int n, const int cls) LBFS_NOINLINE {
     sus::evaluate_block<sus::VecMath>(cst[cls], at, b, n);
     double *const fl = f, *const tq = torque;

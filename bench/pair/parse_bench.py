@@ -16,9 +16,13 @@ for block in text.split("\nBENCH-MODEL ")[1:]:
     rows.append((model, steps, pair, neigh, pairs))
 base = rows[0][2] / rows[0][1]
 print(f"load average at the end: {load}")
-print("| model | neighbour pairs | pair time/step (ms) | vs stock | neigh time/step (ms) | pairs/s (M) |")
-print("|---|---|---|---|---|---|")
+# "vs stock": pair time per step; "per pair vs stock": pair time per listed neighbour pair
+# (the inverse ratio of the pair evaluation rates; a model acting beyond contact lists more)
+base_per_pair = rows[0][2] / rows[0][1] / rows[0][4]
+print("| model | neighbour pairs | pair time/step (ms) | vs stock | neigh time/step (ms) | pairs/s (M) "
+      "| per pair vs stock |")
+print("|---|---|---|---|---|---|---|")
 for model, steps, pair, neigh, pairs in rows:
     per = pair / steps
     print(f"| {model} | {pairs} | {1e3 * per:.3f} | {per / base:.2f}x | {1e3 * neigh / steps:.3f} "
-          f"| {pairs / per / 1e6:.1f} |")
+          f"| {pairs / per / 1e6:.1f} | {per / pairs / base_per_pair:.2f}x |")
