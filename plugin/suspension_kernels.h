@@ -903,35 +903,52 @@ LBFS_SUSP_INLINE void load_rows3(const double *a, const int *idx, __m512d &c0, _
 }    // namespace detail
 #endif
 
-// u = v_i - v_j, omega_i and omega_j of pairs [0, n) of b into its arrays (the same
-// subtraction as evaluate_pair's u, so the same bits)
-LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int n)
+// a_i - a_j (a: a per-atom 3-vector array) of pairs [0, n) of b into ox, oy, oz (aligned, of
+// PairBlock::kSize): the plain subtraction, so the same bits as a pair loop's x[i] - x[j]
+LBFS_SUSP_INLINE void stage_block_difference(const double *a, const PairBlock &b, int n,
+                                             double *ox, double *oy, double *oz)
 {
-  const double *const v = at.v, *const w = at.omega;
   int p = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   for (; p + 8 <= n; p += 8) {
     __m512d a0, a1, a2, c0, c1, c2;
-    detail::load_rows3(v, b.i + p, a0, a1, a2);
-    detail::load_rows3(v, b.j + p, c0, c1, c2);
-    _mm512_store_pd(b.ux + p, _mm512_sub_pd(a0, c0));
-    _mm512_store_pd(b.uy + p, _mm512_sub_pd(a1, c1));
-    _mm512_store_pd(b.uz + p, _mm512_sub_pd(a2, c2));
-    detail::load_rows3(w, b.i + p, a0, a1, a2);
-    _mm512_store_pd(b.w1x + p, a0);
-    _mm512_store_pd(b.w1y + p, a1);
-    _mm512_store_pd(b.w1z + p, a2);
-    detail::load_rows3(w, b.j + p, c0, c1, c2);
-    _mm512_store_pd(b.w2x + p, c0);
-    _mm512_store_pd(b.w2y + p, c1);
-    _mm512_store_pd(b.w2z + p, c2);
+    detail::load_rows3(a, b.i + p, a0, a1, a2);
+    detail::load_rows3(a, b.j + p, c0, c1, c2);
+    _mm512_store_pd(ox + p, _mm512_sub_pd(a0, c0));
+    _mm512_store_pd(oy + p, _mm512_sub_pd(a1, c1));
+    _mm512_store_pd(oz + p, _mm512_sub_pd(a2, c2));
   }
 #endif
   for (; p < n; ++p) {
     const int i = b.i[p], j = b.j[p];
-    b.ux[p] = v[3 * i] - v[3 * j];
-    b.uy[p] = v[3 * i + 1] - v[3 * j + 1];
-    b.uz[p] = v[3 * i + 2] - v[3 * j + 2];
+    ox[p] = a[3 * i] - a[3 * j];
+    oy[p] = a[3 * i + 1] - a[3 * j + 1];
+    oz[p] = a[3 * i + 2] - a[3 * j + 2];
+  }
+}
+
+// u = v_i - v_j, omega_i and omega_j of pairs [0, n) of b into its arrays (the same
+// subtraction as evaluate_pair's u, so the same bits)
+LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int n)
+{
+  stage_block_difference(at.v, b, n, b.ux, b.uy, b.uz);
+  const double *const w = at.omega;
+  int p = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  for (; p + 8 <= n; p += 8) {
+    __m512d a0, a1, a2;
+    detail::load_rows3(w, b.i + p, a0, a1, a2);
+    _mm512_store_pd(b.w1x + p, a0);
+    _mm512_store_pd(b.w1y + p, a1);
+    _mm512_store_pd(b.w1z + p, a2);
+    detail::load_rows3(w, b.j + p, a0, a1, a2);
+    _mm512_store_pd(b.w2x + p, a0);
+    _mm512_store_pd(b.w2y + p, a1);
+    _mm512_store_pd(b.w2z + p, a2);
+  }
+#endif
+  for (; p < n; ++p) {
+    const int i = b.i[p], j = b.j[p];
     b.w1x[p] = w[3 * i];
     b.w1y[p] = w[3 * i + 1];
     b.w1z[p] = w[3 * i + 2];
@@ -941,29 +958,11 @@ LBFS_SUSP_INLINE void stage_block_inputs(const AtomArrays &at, PairBlock &b, int
   }
 }
 
-// d = x_i - x_j of pairs [0, n) of b into b.dx, b.dy, b.dz (the same subtraction as a pair
-// loop's delx = x[i][0] - x[j][0], so the same bits). For a caller that has no distance test
-// of its own: the pair style's blocks are its whole neighbour list, in list order.
+// d = x_i - x_j of pairs [0, n) of b into b.dx, b.dy, b.dz. For a caller that has no
+// distance test of its own: the pair style's blocks are its neighbour list, in list order.
 LBFS_SUSP_INLINE void stage_block_positions(const AtomArrays &at, PairBlock &b, int n)
 {
-  const double *const x = at.x;
-  int p = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  for (; p + 8 <= n; p += 8) {
-    __m512d a0, a1, a2, c0, c1, c2;
-    detail::load_rows3(x, b.i + p, a0, a1, a2);
-    detail::load_rows3(x, b.j + p, c0, c1, c2);
-    _mm512_store_pd(b.dx + p, _mm512_sub_pd(a0, c0));
-    _mm512_store_pd(b.dy + p, _mm512_sub_pd(a1, c1));
-    _mm512_store_pd(b.dz + p, _mm512_sub_pd(a2, c2));
-  }
-#endif
-  for (; p < n; ++p) {
-    const int i = b.i[p], j = b.j[p];
-    b.dx[p] = x[3 * i] - x[3 * j];
-    b.dy[p] = x[3 * i + 1] - x[3 * j + 1];
-    b.dz[p] = x[3 * i + 2] - x[3 * j + 2];
-  }
+  stage_block_difference(at.x, b, n, b.dx, b.dy, b.dz);
 }
 
 template <class Math, bool FULL, bool SHIFT>
