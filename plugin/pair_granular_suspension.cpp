@@ -713,31 +713,22 @@ void PairLBFSGranularSuspension::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (list->inum == 0) return;
+  // the loop instantiated for [newton_pair][evflag]
+  using Loop = void (PairLBFSGranularSuspension::*)();
+  static constexpr Loop blocked[2][2] = {{&PairLBFSGranularSuspension::eval_blocked<0, 0>,
+                                          &PairLBFSGranularSuspension::eval_blocked<0, 1>},
+                                         {&PairLBFSGranularSuspension::eval_blocked<1, 0>,
+                                          &PairLBFSGranularSuspension::eval_blocked<1, 1>}};
+  static constexpr Loop scalar[2][2] = {{&PairLBFSGranularSuspension::eval<0, 0>,
+                                         &PairLBFSGranularSuspension::eval<0, 1>},
+                                        {&PairLBFSGranularSuspension::eval<1, 0>,
+                                         &PairLBFSGranularSuspension::eval<1, 1>}};
+  const int newton = force->newton_pair ? 1 : 0, ev = evflag ? 1 : 0;
   if (beyond_contact) {
     if (!block_class_valid) build_block_classes();
-    if (force->newton_pair) {
-      if (evflag)
-        eval_blocked<1, 1>();
-      else
-        eval_blocked<1, 0>();
-    } else {
-      if (evflag)
-        eval_blocked<0, 1>();
-      else
-        eval_blocked<0, 0>();
-    }
-    return;
-  }
-  if (force->newton_pair) {
-    if (evflag)
-      eval<1, 1>();
-    else
-      eval<1, 0>();
+    (this->*blocked[newton][ev])();
   } else {
-    if (evflag)
-      eval<0, 1>();
-    else
-      eval<0, 0>();
+    (this->*scalar[newton][ev])();
   }
 }
 
