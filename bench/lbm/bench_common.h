@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace lbfs_bench {
@@ -39,6 +41,17 @@ inline double stream_triad_gbs(std::size_t n)
   }
   if (a[n / 2] != 7.0) std::printf("stream check failed\n");
   return 24.0 * static_cast<double>(n) / best / 1e9;
+}
+
+// the value of command-line option argv[k] (k moves on to it); exits 2 naming the option
+// when it is missing
+inline std::string option_value(int &k, int argc, char **argv)
+{
+  if (k + 1 >= argc) {
+    std::fprintf(stderr, "missing value after %s\n", argv[k]);
+    std::exit(2);
+  }
+  return std::string(argv[++k]);
 }
 
 }  // namespace lbfs_bench

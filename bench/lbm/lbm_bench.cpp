@@ -84,13 +84,7 @@ int main(int argc, char **argv)
   Int3 tank{128, 64, 64};
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
-    auto next = [&]() {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "missing value after %s\n", a.c_str());
-        std::exit(2);
-      }
-      return std::string(argv[++k]);
-    };
+    auto next = [&]() { return lbfs_bench::option_value(k, argc, argv); };
     if (a == "--n")
       n = std::stoi(next());
     else if (a == "--steps")
@@ -107,6 +101,10 @@ int main(int argc, char **argv)
       std::fprintf(stderr, "usage: lbm_bench [--n N] [--steps S] [--tank NXxNYxNZ] [--tank-steps S]\n");
       return 2;
     }
+  }
+  if (n < 8 || steps < 1 || tank_steps < 1 || tank.x < 8 || tank.y < 8 || tank.z < 8) {
+    std::fprintf(stderr, "lbm_bench: need --n >= 8, a tank of at least 8^3, steps >= 1\n");
+    return 2;
   }
   const int max_threads = omp_get_max_threads();
   std::printf("lbm_bench: up to %d OpenMP threads; load average before: %s\n", max_threads,

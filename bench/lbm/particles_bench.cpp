@@ -222,13 +222,7 @@ int main(int argc, char **argv)
   Config cfg;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
-    auto next = [&]() {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "missing value after %s\n", a.c_str());
-        std::exit(2);
-      }
-      return std::string(argv[++k]);
-    };
+    auto next = [&]() { return lbfs_bench::option_value(k, argc, argv); };
     if (a == "--tank") {
       const std::string v = next();
       if (std::sscanf(v.c_str(), "%dx%dx%d", &cfg.tank.x, &cfg.tank.y, &cfg.tank.z) != 3) {
@@ -261,6 +255,15 @@ int main(int argc, char **argv)
                    "[--impactor-radius R] [--impactor-speed U] [--steps S] [--threads 1,2]\n");
       return 2;
     }
+  }
+  // the impactor starts 0.3 radii above the surface and must fit below the lid
+  if (cfg.tank.x < 8 || cfg.tank.y < 8 || cfg.tank.z < 8 || cfg.surface < 1 ||
+      cfg.surface + 1.3 * cfg.imp_radius >= cfg.tank.z - 1 || cfg.n < 0 || cfg.steps < 1 ||
+      !(cfg.r1 > 0.0 && cfg.r2 > 0.0 && cfg.imp_radius > 0.0)) {
+    std::fprintf(stderr,
+                 "particles_bench: need a tank of at least 8^3, 1 <= surface with surface + "
+                 "1.3 impactor radius below the lid, n >= 0, steps >= 1, positive radii\n");
+    return 2;
   }
   const int max_threads = omp_get_max_threads();
   if (cfg.threads.empty()) {
