@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# main() for the test executables that use MPI (MPI_Init around RUN_ALL_TESTS)
+add_library(lbfs_gtest_mpi_main STATIC common/gtest_mpi_main.cpp)
+target_link_libraries(lbfs_gtest_mpi_main PUBLIC GTest::gtest MPI::MPI_C PRIVATE lbfs_warnings)
+target_compile_definitions(lbfs_gtest_mpi_main PRIVATE OMPI_SKIP_MPICXX)
+
 # Tests are grouped by folder; each folder labels its tests. Slow validation runs carry the
 # label `long` and stay out of the default run (`ctest -LE long`).
 foreach(sub plugin lbm_core pair fix compute regression stability)

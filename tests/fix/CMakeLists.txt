@@ -8,7 +8,7 @@ if(TARGET lbm_core)
   add_executable(test_lbfs_halo_exchange test_lbfs_halo_exchange.cpp
                                          "${CMAKE_SOURCE_DIR}/plugin/lbfs_halo_exchange.cpp")
   target_include_directories(test_lbfs_halo_exchange PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
-  target_link_libraries(test_lbfs_halo_exchange PRIVATE lbm_core MPI::MPI_C GTest::gtest
+  target_link_libraries(test_lbfs_halo_exchange PRIVATE lbm_core lbfs_gtest_mpi_main
                                                         lbfs_warnings)
   target_compile_definitions(test_lbfs_halo_exchange PRIVATE OMPI_SKIP_MPICXX)
   gtest_discover_tests(test_lbfs_halo_exchange PROPERTIES LABELS "fix")

@@ -65,12 +65,3 @@ TEST(LammpsGridHaloExchange, RejectsMisalignedNeighbours)
   const bool edge[3][2] = {{true, true}, {true, true}, {true, true}};
   EXPECT_NO_THROW(lbfs::LammpsGridHaloExchange(dom, {0, 0, 0}, dom.size, MPI_COMM_SELF, nb, edge));
 }
-
-int main(int argc, char **argv)
-{
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  const int rc = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rc;
-}

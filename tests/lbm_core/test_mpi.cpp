@@ -109,12 +109,3 @@ TEST(Mpi, BadCommunicatorThrows)
 
 }    // namespace
 }    // namespace lbfs
-
-int main(int argc, char **argv)
-{
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  const int rc = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rc;
-}
