@@ -1,15 +1,14 @@
-# lbm_core benchmark: MLUPS of the liquid box and of a sloshing tank against STREAM triad.
-add_executable(lbm_bench lbm_bench.cpp)
-target_link_libraries(lbm_bench PRIVATE lbm_core lbfs_warnings)
-target_compile_options(lbm_bench PRIVATE $<$<CONFIG:Release>:-O3>)
-if(LBFS_NATIVE)
-  target_compile_options(lbm_bench PRIVATE -march=native)
-endif()
+# lbm_core benchmarks: optimised like the library (-O3, -march=native with LBFS_NATIVE).
+function(lbfs_add_lbm_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lbm_core lbfs_warnings)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3>)
+  if(LBFS_NATIVE)
+    target_compile_options(${name} PRIVATE -march=native)
+  endif()
+endfunction()
 
+# MLUPS of the liquid box and of a sloshing tank against STREAM triad.
+lbfs_add_lbm_bench(lbm_bench)
 # Benchmark (c) of issue 3: free-surface tank with direct-forced spheres and a bounce-back impactor.
-add_executable(particles_bench particles_bench.cpp)
-target_link_libraries(particles_bench PRIVATE lbm_core lbfs_warnings)
-target_compile_options(particles_bench PRIVATE $<$<CONFIG:Release>:-O3>)
-if(LBFS_NATIVE)
-  target_compile_options(particles_bench PRIVATE -march=native)
-endif()
+lbfs_add_lbm_bench(particles_bench)

@@ -14,6 +14,24 @@ namespace {
 
 using test::box;
 
+// `steps` free-surface steps: the largest relative deviation of the stepper's mass from its
+// initial mass seen after any step, and the interface conversions summed over all steps
+struct MassRun {
+  double drift = 0.0;
+  long long conversions = 0;
+};
+MassRun run_tracking_mass(FreeSurfaceStepper &st, int steps)
+{
+  const double m0 = st.initial_mass();
+  MassRun r;
+  for (int s = 0; s < steps; ++s) {
+    st.step();
+    r.drift = std::max(r.drift, std::abs(st.stats().mass - m0) / m0);
+    r.conversions += st.stats().conversions;
+  }
+  return r;
+}
+
 class HydrostaticTank : public ::testing::TestWithParam<bool> {};
 
 TEST_P(HydrostaticTank, ProfileRestAndBottomForce)
@@ -38,14 +56,9 @@ TEST_P(HydrostaticTank, ProfileRestAndBottomForce)
     return ci;
   });
   FreeSurfaceStepper st(*fluid);
-  const double m0 = st.initial_mass();
-  double drift = 0.0;
-  long long conv = 0;
-  for (int s = 0; s < 10000; ++s) {
-    st.step();
-    drift = std::max(drift, std::abs(st.stats().mass - m0) / m0);
-    conv += st.stats().conversions;
-  }
+  const MassRun run = run_tracking_mass(st, 10000);
+  const double drift = run.drift;
+  const long long conv = run.conversions;
   // Slope of rho over the liquid column, least squares over z = 2 .. h-2 (away from the wall
   // and the interface layer, whose cells carry the O(1) discretisation of the boundaries).
   double sz = 0, sr = 0, szz = 0, szr = 0;
@@ -95,13 +108,9 @@ TEST(Sloshing, MassInvariantToRoundOff)
     o.excess_model = model;
     FreeSurfaceStepper st(*fluid, o);
     const double m0 = st.initial_mass();
-    double drift = 0.0;
-    long long conv = 0;
-    for (int s = 0; s < 2000; ++s) {
-      st.step();
-      drift = std::max(drift, std::abs(st.stats().mass - m0) / m0);
-      conv += st.stats().conversions;
-    }
+    const MassRun run = run_tracking_mass(st, 2000);
+    const double drift = run.drift;
+    const long long conv = run.conversions;
     const double m_end = fluid->total_mass();
     std::printf("[ measured ] sloshing %s: %lld conversions, max rel mass drift %.2e, end %.2e, max |u| %.3f\n",
                 model, conv, drift, std::abs(m_end - m0) / m0, st.stats().max_velocity);
@@ -129,14 +138,9 @@ TEST(Sloshing, FreeSlipWallsConserveMass)
       return ci;
     });
     FreeSurfaceStepper st(*fluid);
-    const double m0 = st.initial_mass();
-    double drift = 0.0;
-    long long conv = 0;
-    for (int s = 0; s < 600; ++s) {
-      st.step();
-      drift = std::max(drift, std::abs(st.stats().mass - m0) / m0);
-      conv += st.stats().conversions;
-    }
+    const MassRun run = run_tracking_mass(st, 600);
+    const double drift = run.drift;
+    const long long conv = run.conversions;
     std::printf("[ measured ] free-slip x/z faces (y %s): %lld conversions, max rel mass drift %.2e\n",
                 side == FaceType::kFreeSlip ? "free-slip" : "no-slip", conv, drift);
     EXPECT_GT(conv, 100);
