@@ -392,8 +392,12 @@ void FreeSurfaceStepper::step()
         for (int x = 0; x < e.x; ++x) n_if += b.type(b.index(x, y, z)) == kInterface;
       }
   }
-  n_if = halo.sum(n_if);
-  const double pool = halo.sum(fluid_.excess_pool());
+  // One collective: interface count, pool and the conversions of stage 6 (counts as doubles,
+  // exact below 2^53).
+  double red[3] = {static_cast<double>(n_if), fluid_.excess_pool(), static_cast<double>(conv)};
+  halo.sum(red, 3);
+  n_if = static_cast<long long>(red[0]);
+  const double pool = red[1];
   double share = 0.0;
   if (pool != 0.0 && n_if > 0) {
     share = pool / static_cast<double>(n_if);
@@ -404,7 +408,7 @@ void FreeSurfaceStepper::step()
   halo.exchange(Field::kFill);
   halo.exchange(Field::kPdf);
 
-  stats_.conversions = halo.sum(conv);
+  stats_.conversions = static_cast<long long>(red[2]);
   stats_.step = ++step_;
 }
 

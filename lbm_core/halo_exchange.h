@@ -3,7 +3,7 @@
 //
 // A HaloExchange owns the blocks of this process and knows their neighbours. Implementations:
 //   LocalHaloExchange - N blocks in one process (tests run a box as N sub-domains with it);
-//   MpiHaloExchange   - one block per rank on a Cartesian communicator (halo_exchange_mpi.h).
+//   MpiHaloExchange   - one block per rank of a process grid (halo_exchange_mpi.h).
 // Both use the same three-phase scheme (x, then y including x ghosts, then z including x and y
 // ghosts), so edges and corners arrive without diagonal messages.
 
@@ -42,15 +42,22 @@ class HaloExchange {
   // full exchange(Field::kPdf).
   virtual void exchange_streamed_pdfs() { exchange(Field::kPdf); }
 
-  // Reductions over all processes.
-  virtual double sum(double local) = 0;
-  virtual double max(double local) = 0;
-  virtual long long sum(long long local) = 0;
-  // In-place element-wise sum of n values; implementations may override it with one message.
-  virtual void sum(double *v, int n)
+  // Reductions over all processes. reduce() is the batched one - one collective for a whole
+  // stage: sums[0..nsum) are summed and maxes[0..nmax) maximised, in place. Counts may travel
+  // in `sums` as doubles (exact below 2^53). The others are shorthands for one value.
+  virtual void reduce(double *sums, int nsum, double *maxes, int nmax) = 0;
+  virtual long long sum(long long local) = 0;    // exact integer sum
+  double sum(double local)
   {
-    for (int k = 0; k < n; ++k) v[k] = sum(v[k]);
+    reduce(&local, 1, nullptr, 0);
+    return local;
   }
+  double max(double local)
+  {
+    reduce(nullptr, 0, &local, 1);
+    return local;
+  }
+  void sum(double *v, int n) { reduce(v, n, nullptr, 0); }
   // Boxes (offset, extent) of all blocks of all processes, in global order (for .pvti files).
   virtual std::vector<std::array<Int3, 2>> all_boxes() = 0;
   virtual int rank() const { return 0; }
@@ -81,9 +88,7 @@ class LocalHaloExchange : public HaloExchange {
   void exchange(Field f) override;
   void reverse_add(Field f) override;
   void exchange_streamed_pdfs() override;
-  double sum(double local) override { return local; }
-  void sum(double *, int) override {}
-  double max(double local) override { return local; }
+  void reduce(double *, int, double *, int) override {}
   long long sum(long long local) override { return local; }
   std::vector<std::array<Int3, 2>> all_boxes() override;
 

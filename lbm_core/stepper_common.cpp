@@ -44,19 +44,23 @@ StepStats stream_collide_all(Fluid &fluid, const KernelParams &kp)
 StepStats step_stats(Fluid &fluid, const KernelStats &ks)
 {
   HaloExchange &halo = fluid.halo();
-  double red[23];
+  // One collective for the whole step's statistics (the interface count travels as a double:
+  // exact below 2^53 cells).
+  double red[24];
   red[0] = ks.liquid_mass + ks.interface_mass + fluid.excess_pool();
   for (int k = 0; k < 18; ++k) red[1 + k] = ks.face_force[k];
   for (int k = 0; k < 3; ++k) red[19 + k] = ks.obstacle_force[k];
   red[22] = ks.non_finite ? 1.0 : 0.0;
-  halo.sum(red, 23);
+  red[23] = static_cast<double>(ks.n_interface);
+  double umax2 = ks.umax2;
+  halo.reduce(red, 24, &umax2, 1);
   StepStats st;
   st.mass = red[0];
   for (int f = 0; f < 6; ++f)
     for (int d = 0; d < 3; ++d) st.wall_force[f][d] = red[1 + 3 * f + d];
   for (int d = 0; d < 3; ++d) st.obstacle_force[d] = red[19 + d];
-  st.max_velocity = std::sqrt(halo.max(ks.umax2));
-  st.n_interface = halo.sum(ks.n_interface);
+  st.max_velocity = std::sqrt(umax2);
+  st.n_interface = static_cast<long long>(red[23]);
   const bool bad = red[22] > 0.0 || !std::isfinite(st.mass) || !std::isfinite(st.max_velocity) ||
                    st.max_velocity > fluid.params().max_velocity;
   if (bad) {

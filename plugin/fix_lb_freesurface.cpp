@@ -7,10 +7,9 @@
 
 #include "fix_lb_freesurface.h"
 
-#include "lbfs_halo_exchange.h"
-
 #include "lbm_core/fluid.h"
 #include "lbm_core/free_surface_stepper.h"
+#include "lbm_core/halo_exchange_mpi.h"
 #include "lbm_core/particles_direct_forcing.h"
 #include "lbm_core/particles_moving_spheres.h"
 #include "lbm_core/vtk_writer.h"
@@ -521,18 +520,18 @@ void FixLBFSFreeSurface::build_lattice()
   m.params.rho0 = 1.0;
   m.params.rho_gas = rho_gas_;
 
-  int neighbours[3][2];
-  bool at_edge[3][2];
+  // lbm_core's exchange on LAMMPS's processor grid, over LAMMPS's communicator.
+  lbfs::ProcessGrid grid;
   for (int d = 0; d < 3; ++d) {
-    neighbours[d][0] = comm->procneigh[d][0];
-    neighbours[d][1] = comm->procneigh[d][1];
-    at_edge[d][0] = offset[d] == 0;
-    at_edge[d][1] = offset[d] + extent[d] == nglobal_[d];
+    grid.dims[d] = comm->procgrid[d];
+    grid.coords[d] = comm->myloc[d];
+    grid.neighbours[d][0] = comm->procneigh[d][0];
+    grid.neighbours[d][1] = comm->procneigh[d][1];
   }
   try {
-    auto halo = std::make_unique<lbfs::LammpsGridHaloExchange>(
-        m.domain, lbfs::Int3{offset[0], offset[1], offset[2]},
-        lbfs::Int3{extent[0], extent[1], extent[2]}, world, neighbours, at_edge);
+    auto halo = std::make_unique<lbfs::MpiHaloExchange>(
+        m.domain, world, grid, lbfs::Int3{offset[0], offset[1], offset[2]},
+        lbfs::Int3{extent[0], extent[1], extent[2]});
     m.fluid = std::make_unique<lbfs::Fluid>(m.domain, m.params, std::move(halo));
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());

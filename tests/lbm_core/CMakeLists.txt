@@ -16,8 +16,8 @@ gtest_discover_tests(lbm_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(lbm_core_long_tests test_long.cpp)
 target_link_libraries(lbm_core_long_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_long_tests PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
-# MpiCartHaloExchange against one block, under mpirun with 2 and 4 ranks (label mpi).
-add_executable(lbm_core_mpi_tests test_mpi.cpp)
+# MpiHaloExchange against one block and LocalHaloExchange, under mpirun with 2 and 4 ranks (label mpi).
+add_executable(lbm_core_mpi_tests test_mpi.cpp test_mpi_halo.cpp)
 target_link_libraries(lbm_core_mpi_tests PRIVATE lbm_core lbfs_gtest_mpi_main lbfs_warnings)
 find_program(LBFS_LBM_MPIEXEC NAMES mpiexec mpirun)
 if(LBFS_LBM_MPIEXEC)

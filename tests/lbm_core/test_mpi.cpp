@@ -1,4 +1,4 @@
-// lbm_core over MPI (run under mpirun): MpiCartHaloExchange against the same run in one block.
+// lbm_core over MPI (run under mpirun): MpiHaloExchange against the same run in one block.
 
 #include "lbm_core/free_surface_stepper.h"
 #include "lbm_core/halo_exchange_mpi.h"
@@ -48,7 +48,7 @@ TEST(Mpi, FreeSurfaceMatchesOneBlock)
   for (bool lammps_like : {false, true}) {    // LAMMPS's communicator is periodic everywhere
     const DomainSpec d = test::box(24, 6, 18, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip);
     MPI_Comm cart = make_cart(lammps_like);
-    auto par = dam(std::make_unique<MpiCartHaloExchange>(d, cart), d);
+    auto par = dam(std::make_unique<MpiHaloExchange>(d, cart), d);
     auto ref = dam(std::make_unique<LocalHaloExchange>(d, Int3{1, 1, 1}), d);
     FreeSurfaceStepper sp(*par), sr(*ref);
     for (int s = 0; s < 200; ++s) {
@@ -81,7 +81,7 @@ TEST(Mpi, PvtiListsEveryRank)
 {
   const DomainSpec d = test::box(8, 6, 10, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip);
   MPI_Comm cart = make_cart(false);
-  auto fluid = dam(std::make_unique<MpiCartHaloExchange>(d, cart), d);
+  auto fluid = dam(std::make_unique<MpiHaloExchange>(d, cart), d);
   const std::string base = ::testing::TempDir() + "lbfs_mpi_vtk";
   const auto files = write_vti(*fluid, base);
   int rank = 0, size = 0;
@@ -104,7 +104,7 @@ TEST(Mpi, PvtiListsEveryRank)
 TEST(Mpi, BadCommunicatorThrows)
 {
   const DomainSpec d = test::box(8, 6, 10, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kNoSlip);
-  EXPECT_THROW(MpiCartHaloExchange(d, MPI_COMM_WORLD), Error);    // no Cartesian topology
+  EXPECT_THROW(MpiHaloExchange(d, MPI_COMM_WORLD), Error);    // no Cartesian topology
 }
 
 }    // namespace
