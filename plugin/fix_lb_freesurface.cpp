@@ -7,6 +7,8 @@
 
 #include "fix_lb_freesurface.h"
 
+#include "lbfs_mpi_check.h"
+
 #include "lbm_core/fluid.h"
 #include "lbm_core/free_surface_stepper.h"
 #include "lbm_core/halo_exchange_mpi.h"
@@ -21,6 +23,7 @@
 #include "force.h"
 #include "group.h"
 #include "memory.h"
+#include "modify.h"
 #include "region.h"
 #include "update.h"
 
@@ -35,25 +38,6 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-
-// Every rank's values, concatenated in rank order, on every rank.
-std::vector<double> allgather_doubles(const std::vector<double> &mine, MPI_Comm comm)
-{
-  int nprocs = 1;
-  MPI_Comm_size(comm, &nprocs);
-  const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(nprocs), displs(nprocs);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int p = 0; p < nprocs; ++p) {
-    displs[p] = total;
-    total += counts[p];
-  }
-  std::vector<double> all(total);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                 comm);
-  return all;
-}
 
 constexpr int kFacePeriodic = 0, kFaceNoSlip = 1, kFaceFreeSlip = 2;
 const char *const kFaceNames[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
@@ -80,6 +64,29 @@ constexpr int kOutOutside = 28;
 
 } // namespace
 
+/* ----------------------------------------------------------------------
+   every rank's values, concatenated in rank order, on every rank
+------------------------------------------------------------------------- */
+
+std::vector<double> FixLBFSFreeSurface::allgather_doubles(const std::vector<double> &mine,
+                                                          MPI_Comm comm)
+{
+  int nprocs = 1;
+  LBFS_MPI(MPI_Comm_size, comm, &nprocs);
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(nprocs), displs(nprocs);
+  LBFS_MPI(MPI_Allgather, &n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  int total = 0;
+  for (int p = 0; p < nprocs; ++p) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  std::vector<double> all(total);
+  LBFS_MPI(MPI_Allgatherv, mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+           MPI_DOUBLE, comm);
+  return all;
+}
+
 /* ---------------------------------------------------------------------- */
 
 struct FixLBFSFreeSurface::Impl {
@@ -103,6 +110,14 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), impl_(new Impl)
 {
   if (domain->dimension != 3) error->all(FLERR, "Fix lb/freesurface requires a 3d simulation");
+  // One lattice fills the box: a second fluid would double the coupling forces. (A fix that
+  // replaces one with the same ID is not in the list: LAMMPS deleted it before this call.)
+  for (int i = 0; i < modify->nfix; ++i)
+    if (modify->fix[i] && strcmp(modify->fix[i]->style, style) == 0)
+      error->all(FLERR,
+                 "Fix lb/freesurface: fix {} is already a lb/freesurface fluid; only one fix "
+                 "lb/freesurface may be defined (unfix {} first, or reuse its ID)",
+                 modify->fix[i]->id, modify->fix[i]->id);
   if (domain->triclinic)
     error->all(FLERR, "Fix lb/freesurface requires an orthogonal (non-triclinic) box");
 
@@ -251,6 +266,11 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   if (nu_given_ == tau_given_)
     error->all(FLERR, "Illegal fix lb/freesurface command: give exactly one of nu or tau");
   if (rho_f_ <= 0.0) error->all(FLERR, "Illegal fix lb/freesurface command: density is required");
+  if (fill_mode_ == 1 && !(fill_height_ >= domain->boxlo[2] && fill_height_ <= domain->boxhi[2]))
+    error->all(FLERR,
+               "Illegal fix lb/freesurface command: fill_height {} lies outside the box in z "
+               "({} to {}); the initial surface must lie within the box",
+               fill_height_, domain->boxlo[2], domain->boxhi[2]);
   if (!coupled_group_.empty() && coupled_group_ == bb_group_)
     error->all(FLERR, "Illegal fix lb/freesurface command: coupled_group and bounceback_group "
                       "must differ");
@@ -430,18 +450,22 @@ void FixLBFSFreeSurface::init()
                         "sphere (radius, omega, torque)");
     coupled_bit_ = coupled_group_.empty() ? 0 : group->bitmask[group->find(coupled_group_)];
     bb_bit_ = bb_group_.empty() ? 0 : group->bitmask[group->find(bb_group_)];
-    // An atom in both groups would be coupled twice.
-    int both = 0, any = 0;
-    double rmax = 0.0, rall = 0.0;
+    // An atom in both groups would be coupled twice. One reduction: {in both, largest
+    // coupled radius, -smallest coupled radius} (max of -r is -min r).
+    double red[3] = {0.0, 0.0, -HUGE_VAL};
     for (int i = 0; i < atom->nlocal; ++i) {
-      if ((atom->mask[i] & coupled_bit_) && (atom->mask[i] & bb_bit_)) both = 1;
-      if (atom->mask[i] & coupled_bit_) rmax = std::max(rmax, atom->radius[i]);
+      if ((atom->mask[i] & coupled_bit_) && (atom->mask[i] & bb_bit_)) red[0] = 1.0;
+      if (atom->mask[i] & coupled_bit_) {
+        red[1] = std::max(red[1], atom->radius[i]);
+        red[2] = std::max(red[2], -atom->radius[i]);
+      }
     }
-    MPI_Allreduce(&both, &any, 1, MPI_INT, MPI_MAX, world);
-    MPI_Allreduce(&rmax, &rall, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (any)
+    LBFS_MPI(MPI_Allreduce, MPI_IN_PLACE, red, 3, MPI_DOUBLE, MPI_MAX, world);
+    const double rall = red[1], rmin = -red[2];
+    if (red[0] > 0.0)
       error->all(FLERR, "Fix lb/freesurface: an atom belongs to both coupled_group and "
                         "bounceback_group");
+    check_grain_resolution(rmin);
     // Ghost copies of suspended particles need their velocity (u_p of the forcing).
     if (coupled_bit_ && comm->nprocs > 1 && !comm->ghost_velocity)
       error->all(FLERR, "Fix lb/freesurface: coupled_group on several MPI ranks needs "
@@ -454,6 +478,33 @@ void FixLBFSFreeSurface::init()
                  "coupled_group radius + dx = {}; use comm_modify cutoff",
                  comm->get_comm_cutoff(), rall + dx_);
   }
+}
+
+/* ----------------------------------------------------------------------
+   coupled_group grains must span lattice nodes (docs/fix_lb_freesurface.md, Restrictions):
+   a grain of radius <= sqrt(3)/2 dx can sit between nodes and cover none (no fluid force
+   at all); below 2 dx the number of forced nodes, i.e. its hydrodynamic volume, varies with
+   its position by 6-30 % rms (8 % at 1.6 dx, 26 % at 1 dx). rmin: smallest radius, all ranks.
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::check_grain_resolution(double rmin)
+{
+  if (!coupled_bit_ || !std::isfinite(rmin)) return; // no coupled grain
+  const double a = rmin / dx_;
+  if (a <= 0.5 * std::sqrt(3.0))
+    error->all(FLERR,
+               "Fix lb/freesurface: coupled_group grain radius {} = {:.4g} dx is too small "
+               "for direct forcing: at radius <= 0.866 dx (sqrt(3)/2) a grain between "
+               "lattice nodes covers none and feels no fluid force; use a smaller dx, "
+               "larger grains or bounceback_group",
+               rmin, a);
+  if (a < 2.0 && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix lb/freesurface: coupled_group grain radius {} = {:.4g} dx is below "
+                   "2 dx: the number of nodes it covers, i.e. its hydrodynamic volume, "
+                   "changes with its position on the lattice (2 to 8 nodes at 1 dx, rms 26 %); "
+                   "radius >= 2 dx is advised (the seed paper uses 5 dx)",
+                   rmin, a);
 }
 
 /* ----------------------------------------------------------------------
@@ -484,7 +535,7 @@ void FixLBFSFreeSurface::map_lattice(int offset[3], int extent[3])
     extent[d] = static_cast<int>(ihi - ilo);
   }
   int any = 0;
-  MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, world);
+  LBFS_MPI(MPI_Allreduce, &bad, &any, 1, MPI_INT, MPI_MAX, world);
   if (any)
     error->all(FLERR,
                "Fix lb/freesurface: the LAMMPS sub-domains do not lie on lattice planes "
@@ -583,7 +634,8 @@ void FixLBFSFreeSurface::build_lattice()
     try {
       m.fluid->initialize(init);
     } catch (lbfs::Error &e) {
-      error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+      // A bad cell is seen by its owner only (the others may wait in the exchange): one.
+      error->one(FLERR, "Fix lb/freesurface: {}", e.what());
     }
   }
   try {
@@ -631,7 +683,7 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     map_lattice(offset, extent);
     int changed = 0, any = 0;
     for (int d = 0; d < 3; ++d) changed |= offset[d] != my_offset_[d] || extent[d] != my_extent_[d];
-    MPI_Allreduce(&changed, &any, 1, MPI_INT, MPI_MAX, world);
+    LBFS_MPI(MPI_Allreduce, &changed, &any, 1, MPI_INT, MPI_MAX, world);
     if (any)
       error->all(FLERR, "Fix lb/freesurface: the LAMMPS sub-domains changed since the lattice "
                         "was built (balance or processors?); the lattice cannot follow");
@@ -937,7 +989,7 @@ int FixLBFSFreeSurface::count_outside_liquid()
     if (fl.owns(g) && fl.sample(g).type != lbfs::kLiquid) ++n;
   }
   int all = 0;
-  MPI_Allreduce(&n, &all, 1, MPI_INT, MPI_SUM, world);
+  LBFS_MPI(MPI_Allreduce, &n, &all, 1, MPI_INT, MPI_SUM, world);
   return all;
 }
 
@@ -955,7 +1007,7 @@ double FixLBFSFreeSurface::max_body_speed()
         vmax2 = std::max(vmax2, v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
   }
   double all = 0.0;
-  MPI_Allreduce(&vmax2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  LBFS_MPI(MPI_Allreduce, &vmax2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
   return std::sqrt(all);
 }
 

@@ -106,6 +106,8 @@ class FixLBFSFreeSurface : public Fix {
   double max_body_speed();
   void check_body_speed(double speed_lattice, bool at_setup);
   void write_vtk();
+  void check_grain_resolution(double rmin);
+  std::vector<double> allgather_doubles(const std::vector<double> &mine, MPI_Comm comm);
   void zero_outputs();
 };
 

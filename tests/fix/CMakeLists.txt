@@ -4,6 +4,13 @@
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
 set(run_check "${CMAKE_SOURCE_DIR}/tests/cmake/run_and_check.cmake")
 
+# plugin/lbfs_mpi_check.h: the message of a failing MPI call (no LAMMPS run needed).
+add_executable(test_lbfs_mpi_check test_lbfs_mpi_check.cpp)
+target_include_directories(test_lbfs_mpi_check PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
+target_link_libraries(test_lbfs_mpi_check PRIVATE lbfs_lammps_headers lbfs_gtest_mpi_main
+                                                  lbfs_warnings)
+gtest_discover_tests(test_lbfs_mpi_check PROPERTIES LABELS "fix")
+
 add_executable(test_fix_lb_lammps test_fix_lb_lammps.cpp)
 target_include_directories(test_fix_lb_lammps PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
 target_link_libraries(test_fix_lb_lammps PRIVATE lbfs_plugin_command GTest::gtest_main
@@ -35,10 +42,11 @@ if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
                        fix_lb_restart_across_rank_counts PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
 endif()
 
-# Illegal input stops the run with a message naming the keyword and what is allowed.
+# Illegal input stops the run with a message naming the keyword and what is allowed. WARN: the
+# input is legal but doubtful; the run must finish and print the message (test fix_lb_warning_*).
 set(good "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5")
 function(lbfs_fix_error name regex args)
-  cmake_parse_arguments(E "" "PZ;NP;EXTRA;DT2" "" ${ARGN})
+  cmake_parse_arguments(E "WARN" "PZ;NP;EXTRA;DT2;NOT_REGEX" "" ${ARGN})
   if(NOT E_DT2)
     set(E_DT2 1e-3)
   endif()
@@ -55,12 +63,20 @@ function(lbfs_fix_error name regex args)
     set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np ${E_NP} ${cmd})
     set(labels "fix;mpi")
   endif()
-  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
-  add_test(NAME fix_lb_error_${name}
-           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=fail "-DREGEX=${regex}"
-                   "-DNOT_REGEX=LBFS-TEST: run finished"
-                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/error_${name} -P ${run_check})
-  set_tests_properties(fix_lb_error_${name} PROPERTIES LABELS "${labels}")
+  set(kind error)
+  set(expect fail)
+  set(not_regex "LBFS-TEST: run finished")
+  if(E_WARN)    # CMake's . matches newlines: the message, then the end of the run
+    set(kind warning)
+    set(expect ok)
+    set(regex "${regex}.*LBFS-TEST: run finished")
+    set(not_regex "${E_NOT_REGEX}")
+  endif()
+  add_test(NAME fix_lb_${kind}_${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=${expect} "-DREGEX=${regex}"
+                   "-DNOT_REGEX=${not_regex}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/${kind}_${name} -P ${run_check})
+  set_tests_properties(fix_lb_${kind}_${name} PROPERTIES LABELS "${labels}")
 endfunction()
 lbfs_fix_error(unknown_keyword
   "Illegal fix lb/freesurface command: unknown keyword colour \\(allowed: dx nu tau" "${good} colour red")
@@ -100,10 +116,31 @@ lbfs_fix_error(timestep_changed
 lbfs_fix_error(body_too_fast
   "a coupled body moves at lattice speed 0.3 \\(Mach 0.52\\) > 0.25 at step 0"
   "${good} bounceback_group p" EXTRA "velocity p set 0 0 -60")
+lbfs_fix_error(two_fluids
+  "Fix lb/freesurface: fix other is already a lb/freesurface fluid; only one fix lb/freesurface may be defined"
+  "${good}" EXTRA "fix other all lb/freesurface ${good}")
+lbfs_fix_error(fill_height_above_box
+  "Illegal fix lb/freesurface command: fill_height 4.5 lies outside the box in z \\(0 to 4.4\\)"
+  "${good} fill_height 4.5")
+lbfs_fix_error(fill_height_below_box
+  "Illegal fix lb/freesurface command: fill_height -0.1 lies outside the box in z \\(0 to 4.4\\)"
+  "${good} fill_height -0.1")
+# Grain radius 0.025 = 0.125 dx (error), 0.3 = 1.5 dx (warning), 0.4 = 2 dx (neither).
+lbfs_fix_error(grain_below_lattice
+  "coupled_group grain radius 0.025 = 0.125 dx is too small for direct forcing: at radius <= 0.866 dx"
+  "${good} coupled_group p" EXTRA "set atom 1 diameter 0.05")
+lbfs_fix_error(grain_coarse
+  "WARNING: Fix lb/freesurface: coupled_group grain radius 0.3 = 1.5 dx is below 2 dx"
+  "${good} coupled_group p" WARN EXTRA "set atom 1 diameter 0.6")
+lbfs_fix_error(grain_resolved "lattice 20 x 20 x 22 cells" "${good} coupled_group p" WARN
+  NOT_REGEX "grain radius")
 if(LBFS_MPIRUN)
   lbfs_fix_error(subdomains_off_lattice_planes
     "the LAMMPS sub-domains do not lie on lattice planes \\(20 x 20 x 22 cells on a 1 x 1 x 2 processor grid\\)"
     "${good}" NP 2 EXTRA "balance 1.0 z 0.43")
+  # Every rank sees the smallest radius (one reduction): error->all, a clean stop on 2 ranks.
+  lbfs_fix_error(grain_below_lattice_np2 "coupled_group grain radius 0.025 = 0.125 dx is too small"
+    "${good} coupled_group p" NP 2 EXTRA "set atom 1 diameter 0.05")
   lbfs_fix_error(coupled_needs_ghost_velocity
     "coupled_group on several MPI ranks needs comm_modify vel yes"
     "${good} coupled_group p" NP 2 EXTRA "comm_modify cutoff 1.0")
