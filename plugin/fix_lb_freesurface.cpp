@@ -484,7 +484,8 @@ void FixLBFSFreeSurface::init()
    coupled_group grains must span lattice nodes (docs/fix_lb_freesurface.md, Restrictions):
    a grain of radius <= sqrt(3)/2 dx can sit between nodes and cover none (no fluid force
    at all); below 2 dx the number of forced nodes, i.e. its hydrodynamic volume, varies with
-   its position by 6-30 % rms (8 % at 1.6 dx, 26 % at 1 dx). rmin: smallest radius, all ranks.
+   its position by up to 30 % rms (6.5 % at 2 dx, 26 % at 1 dx). rmin: smallest radius, all
+   ranks.
 ------------------------------------------------------------------------- */
 
 void FixLBFSFreeSurface::check_grain_resolution(double rmin)
