@@ -34,7 +34,39 @@ void DirectForcing::set_particles(const SphereState *p, std::size_t n)
   }
   parts_.assign(p, p + n);
   loads_.assign(n, SphereLoad{});
+  interior_.assign(n, SphereLoad{});
+  immersion_.assign(n, SphereImmersion{});
+  prev_.clear();
   outside_.assign(n, 0);
+}
+
+void DirectForcing::set_previous_motion(const SphereState *p, std::size_t n)
+{
+  if (n != parts_.size())
+    throw Error("lbfs::DirectForcing::set_previous_motion: " + std::to_string(n) +
+                " previous states for " + std::to_string(parts_.size()) + " particles");
+  for (std::size_t k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(p[k].v[d]) || !std::isfinite(p[k].omega[d]))
+        throw Error("lbfs::DirectForcing::set_previous_motion: particle " + std::to_string(k) +
+                    " has a non-finite velocity");
+  prev_.assign(p, p + n);
+}
+
+SphereLoad buoyancy_load(const SphereImmersion &im, double volume, double rho0, const double g[3])
+{
+  SphereLoad b;
+  if (!(im.nodes > 0.0)) return b;
+  const double s = rho0 * volume / im.nodes, frac = im.weight / im.nodes;
+  double arm[3];
+  for (int d = 0; d < 3; ++d) {
+    b.force[d] = -s * im.weight * g[d];
+    arm[d] = im.weighted_r[d] - frac * im.r[d];
+  }
+  double t[3];
+  cross(arm, g, t);
+  for (int d = 0; d < 3; ++d) b.torque[d] = -s * t[d];
+  return b;
 }
 
 const std::vector<SphereLoad> &DirectForcing::loads() const
@@ -92,6 +124,7 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
   const SphereState &p = parts_[k];
   const double r2 = p.radius * p.radius;
   unsigned char outside = 0;
+  SphereImmersion im;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const Int3 e = b.extent(), o = b.offset();
@@ -108,6 +141,10 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
             if (!(rx * rx + ry * ry + rz * rz < r2)) continue;    // same expression as the voxelisation
             const std::size_t c = b.index(x, y, z);
             const std::uint8_t t = b.type(c);
+            im.nodes += 1.0;
+            im.r[0] += rx;
+            im.r[1] += ry;
+            im.r[2] += rz;
             double w = 1.0;
             if (t == kLiquid) {
               ++st.nodes_liquid;
@@ -120,6 +157,10 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
               outside = 1;
               continue;
             }
+            im.weight += w;
+            im.weighted_r[0] += w * rx;
+            im.weighted_r[1] += w * ry;
+            im.weighted_r[2] += w * rz;
             list.e.push_back(Entry{c, w, {rx, ry, rz}});
             list.cmin = std::min(list.cmin, c);
             list.cmax = std::max(list.cmax, c);
@@ -128,6 +169,7 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
     });
   }
   outside_[k] = outside;
+  immersion_[k] = im;
 }
 
 // df_coef of block bi: clear last call's nodes, add this call's A = w and B = w u_p. Threads own
@@ -184,7 +226,14 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
   const std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
-  SphereLoad load;
+  const bool interior = !prev_.empty();
+  double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
+  if (interior)
+    for (int d = 0; d < 3; ++d) {
+      dv[d] = p.v[d] - prev_[k].v[d];
+      dw[d] = p.omega[d] - prev_[k].omega[d];
+    }
+  SphereLoad load, inner;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const double *M = b.df_moments.data();
@@ -203,9 +252,21 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
       }
       cross(en.r, f, tq);
       for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
+      if (interior) {
+        // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
+        double du[3];
+        cross(dw, en.r, du);
+        for (int d = 0; d < 3; ++d) {
+          f[d] = en.w * rho * (dv[d] + du[d]);
+          inner.force[d] += f[d];
+        }
+        cross(en.r, f, tq);
+        for (int d = 0; d < 3; ++d) inner.torque[d] += tq[d];
+      }
     }
   }
   loads_[k] = load;
+  interior_[k] = inner;
 }
 
 }    // namespace lbfs

@@ -33,6 +33,20 @@
 // (overlapping particles included); loads are summed per particle by one thread in a fixed
 // order (block, image, z, y, x). Results are bitwise independent of the thread count.
 //
+// Fluid slaved inside a particle (fluid.md 7). sum F_node alone is not the fluid's force on the
+// particle: the interior fluid follows the particle, so its weight is carried by the fluid's own
+// pressure (buoyancy never reaches the particle) and its inertia is added to the particle's.
+// The interior-fluid balance of Uhlmann (2005) / Kempe & Froehlich (2012),
+//     F_p = sum F_node + d/dt int_{V_p} rho u dV - rho0 V_p g,
+// is provided in two parts the caller adds:
+//   interior_loads()  sum over the nodes of w rho (u_p(r) - u_p^prev(r)): the momentum the slaved
+//                     interior fluid had to be given this step (set_previous_motion()). Taken at
+//                     the nodes of this step with the step's own u_p, it cancels the interior
+//                     inertia inside sum F_node in the same step (no explicit lag, so stable for
+//                     any density ratio, unlike the rigid-body form with du_p/dt of old steps);
+//   immersion()       per-particle node sums from which buoyancy_load() gives -rho0 V_imm g with
+//                     V_imm = V_p (sum w)/(nodes): exactly V_p when immersed, the fill-weighted
+//                     immersed part at the surface (sum over ranks first).
 // Use before_stream as StepHooks::before_stream (after MovingSpheres::before_stream when both
 // are used: it changes cell types) and after_stream as StepHooks::after_stream; loads() are
 // those of the last completed step. Only interior nodes of each block contribute, so the
@@ -50,6 +64,19 @@ struct DirectForcingOptions {
   bool weight_interface_by_fill = true;    // false: interface nodes weigh 1 like liquid
 };
 
+// Node sums of one particle on this process (sum over processes before buoyancy_load()).
+struct SphereImmersion {
+  double weight = 0.0;                  // sum of node weights w (gas and solid nodes: 0)
+  double nodes = 0.0;                   // nodes inside the sphere, of any type
+  double weighted_r[3] = {0, 0, 0};     // sum of w r (r: node position relative to the centre)
+  double r[3] = {0, 0, 0};              // sum of r over all nodes inside
+};
+
+// Archimedes' force and torque on a sphere of volume `volume` (lattice units), in a liquid of
+// density rho0 under gravity g: -rho0 V (W/N) g, acting at the immersed part's centroid relative
+// to the lattice sphere's own (so a fully immersed sphere gets exactly no torque).
+SphereLoad buoyancy_load(const SphereImmersion &im, double volume, double rho0, const double g[3]);
+
 struct DirectForcingStats {
   long long nodes_liquid = 0, nodes_interface = 0, nodes_skipped = 0;
   long long particles_outside_liquid = 0;    // on this process (a particle split over ranks
@@ -64,11 +91,18 @@ class DirectForcing {
 
   void set_particles(const SphereState *p, std::size_t n);    // copied
   void set_particles(const std::vector<SphereState> &p) { set_particles(p.data(), p.size()); }
+  // Velocities (v, omega) of the same particles at the previous step, in the same order; call
+  // after set_particles() for interior_loads() (set_particles() forgets them: zero loads).
+  void set_previous_motion(const SphereState *p, std::size_t n);
+  void set_previous_motion(const std::vector<SphereState> &p) { set_previous_motion(p.data(), p.size()); }
   void before_stream(Fluid &fluid);
   void after_stream(Fluid &fluid);
 
   // Loads of the last step; throws if before_stream ran without its after_stream.
   const std::vector<SphereLoad> &loads() const;
+  // Interior-fluid momentum change of the last step (zero without set_previous_motion()).
+  const std::vector<SphereLoad> &interior_loads() const { return interior_; }
+  const std::vector<SphereImmersion> &immersion() const { return immersion_; }
   const std::vector<unsigned char> &outside_liquid() const { return outside_; }
   const DirectForcingStats &stats() const { return stats_; }
 
@@ -90,7 +124,9 @@ class DirectForcing {
 
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
-  std::vector<SphereLoad> loads_;
+  std::vector<SphereLoad> loads_, interior_;
+  std::vector<SphereState> prev_;    // empty: no interior loads
+  std::vector<SphereImmersion> immersion_;
   std::vector<unsigned char> outside_;
   // lists_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's
   // (old_n_ particles), whose node forces this call removes. Capacities are kept between calls.

@@ -78,6 +78,9 @@ constexpr int kOutInterface = 25;
 constexpr int kOutMaxSpeed = 26;
 constexpr int kOutBodySpeed = 27;
 constexpr int kOutOutside = 28;
+constexpr int kOutBuoyancy = 29; // 3: sum over coupled_group grains
+constexpr int kOutInterior = 32; // 3: sum over coupled_group grains
+constexpr int kImmersed = 8;     // per-atom values of lbfs::SphereImmersion
 
 } // namespace
 
@@ -230,6 +233,19 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "Illegal fix lb/freesurface command: substeps must be >= 1, got {}",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (kw == "convention") {
+      need(iarg, 1, "convention", "physical or authors");
+      const std::string c = arg[iarg + 1];
+      if (c == "physical")
+        physical_grains_ = true;
+      else if (c == "authors")
+        physical_grains_ = false;
+      else
+        error->all(FLERR,
+                   "Illegal fix lb/freesurface command: convention {} (allowed: physical, "
+                   "authors)",
+                   c);
+      iarg += 2;
     } else if (kw == "max_speed") {
       need(iarg, 1, "max_speed", "a lattice speed in (0, 0.25]");
       max_speed_ = number("max_speed", arg[iarg + 1]);
@@ -243,7 +259,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR,
                  "Illegal fix lb/freesurface command: unknown keyword {} (allowed: dx nu tau "
                  "density atmosphere gravity fill_height region walls coupled_group "
-                 "bounceback_group collision vtk substeps max_speed)",
+                 "bounceback_group collision vtk substeps convention max_speed)",
                  kw);
     }
   }
@@ -277,7 +293,8 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   peratom_freq = 1;
   restart_global = 1;
   restart_peratom = 1;
-  comm_reverse = 6;
+  comm_reverse = 6 + kImmersed;
+  comm_forward = 6;
   nevery = 1;
   zero_outputs();
 
@@ -285,7 +302,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nmax; ++i)
-    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+    for (int k = 0; k < 6; ++k) hforce_[i][k] = vprev_[i][k] = 0.0;
 
   compute_units();
 }
@@ -297,6 +314,8 @@ FixLBFSFreeSurface::~FixLBFSFreeSurface()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(hforce_);
+  memory->destroy(vprev_);
+  memory->destroy(immersed_);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -682,6 +701,19 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
                  n);
   }
 
+  // The interior-fluid term needs the grains' previous velocities: a new run without them
+  // starts from the current ones; before the first fluid step the grains get the buoyancy of
+  // full immersion (their centre cells are liquid) instead of no force at all.
+  if (physical_grains_ && coupled_bit_) {
+    if (!vprev_valid_) remember_grain_motion();
+    if (lb_steps_ == 0)
+      for (int i = 0; i < atom->nlocal; ++i)
+        if (atom->mask[i] & coupled_bit_) {
+          const double vol = 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
+          for (int k = 0; k < 3; ++k) hforce_[i][k] = -rho_f_ * vol * gravity_[k];
+        }
+  }
+
   // Hydrodynamic forces of the last step act again in the first half-kick of this run, as
   // they would have in an uninterrupted run.
   double **f = atom->f;
@@ -712,9 +744,22 @@ void FixLBFSFreeSurface::post_force(int /*vflag*/)
 void FixLBFSFreeSurface::advance_fluid()
 {
   Impl &m = *impl_;
+  const bool interior = physical_grains_ && coupled_bit_ && vprev_valid_;
+  if (interior) comm->forward_comm_fix(this, 6);
   gather_bodies();
   const std::size_t nbb = m.bb_states.size(), ndf = m.df_states.size();
   std::vector<double> bb_load(6 * nbb, 0.0), df_load(6 * ndf, 0.0);
+  std::vector<double> df_inner(physical_grains_ ? 6 * ndf : 0, 0.0);
+  std::vector<double> df_immersed(physical_grains_ ? kImmersed * ndf : 0, 0.0);
+  std::vector<lbfs::SphereState> df_prev;
+  if (interior) { // the same copies as df_states, with last step's velocities (lattice units)
+    df_prev = m.df_states;
+    for (std::size_t p = 0; p < ndf; ++p)
+      for (int k = 0; k < 3; ++k) {
+        df_prev[p].v[k] = vprev_[m.df_index[p]][k] / u_scale_;
+        df_prev[p].omega[k] = vprev_[m.df_index[p]][3 + k] * dt_lb_;
+      }
+  }
   double wall[18] = {0.0};
   double umax = 0.0;
   std::vector<unsigned char> outside_flag(ndf, 0);
@@ -730,7 +775,11 @@ void FixLBFSFreeSurface::advance_fluid()
         return st;
       };
       if (m.impactor) m.impactor->set_spheres(at_substep(m.bb_states));
-      if (m.suspension) m.suspension->set_particles(at_substep(m.df_states));
+      if (m.suspension) {
+        m.suspension->set_particles(at_substep(m.df_states));
+        // The grains' velocity changes once per MD step: in the first substep.
+        if (interior && s == 0) m.suspension->set_previous_motion(df_prev);
+      }
       m.stepper->step();
     } catch (lbfs::UnstableError &e) {
       error->one(FLERR,
@@ -760,6 +809,23 @@ void FixLBFSFreeSurface::advance_fluid()
           df_load[6 * p + k] += ld[p].force[k];
           df_load[6 * p + 3 + k] += ld[p].torque[k];
         }
+      if (physical_grains_) {
+        const auto &in = m.suspension->interior_loads();
+        const auto &im = m.suspension->immersion();
+        for (std::size_t p = 0; p < ndf; ++p) {
+          for (int k = 0; k < 3; ++k) {
+            df_inner[6 * p + k] += in[p].force[k];
+            df_inner[6 * p + 3 + k] += in[p].torque[k];
+          }
+          double *q = &df_immersed[kImmersed * p];
+          q[0] += im[p].weight;
+          q[1] += im[p].nodes;
+          for (int k = 0; k < 3; ++k) {
+            q[2 + k] += im[p].weighted_r[k];
+            q[5 + k] += im[p].r[k];
+          }
+        }
+      }
       const auto &flag = m.suspension->outside_liquid();
       for (std::size_t p = 0; p < ndf && p < flag.size(); ++p)
         if (flag[p]) outside_flag[p] = 1;
@@ -805,7 +871,36 @@ void FixLBFSFreeSurface::advance_fluid()
         hforce_[i][3 + k] = df_load[6 * p + 3 + k] * ts;
       }
     }
-    comm->reverse_comm_fix(this, 6);
+    reverse_width_ = 6;
+    if (physical_grains_) {
+      // Interior-fluid momentum (per MD step) and the substep mean of the immersion sums.
+      for (int i = 0; i < nall; ++i)
+        for (int k = 0; k < kImmersed; ++k) immersed_[i][k] = 0.0;
+      for (std::size_t p = 0; p < ndf; ++p) {
+        const int i = m.df_index[p];
+        for (int k = 0; k < 3; ++k) {
+          hforce_[i][k] += df_inner[6 * p + k] * fs;
+          hforce_[i][3 + k] += df_inner[6 * p + 3 + k] * ts;
+        }
+        for (int k = 0; k < kImmersed; ++k)
+          immersed_[i][k] = df_immersed[kImmersed * p + k] / substeps_;
+      }
+      reverse_width_ = 6 + kImmersed;
+    }
+    comm->reverse_comm_fix(this, reverse_width_);
+    if (physical_grains_) {
+      // Totals for the output vector: buoyancy from the owners, the interior part from every
+      // copy (each holds its own rank's nodes once).
+      double mine[6] = {0, 0, 0, 0, 0, 0}, all[6];
+      add_grain_buoyancy(mine);
+      for (std::size_t p = 0; p < ndf; ++p)
+        for (int k = 0; k < 3; ++k) mine[3 + k] += df_inner[6 * p + k] * fs;
+      MPI_Allreduce(mine, all, 6, MPI_DOUBLE, MPI_SUM, world);
+      for (int k = 0; k < 3; ++k) {
+        outputs_[kOutBuoyancy + k] = all[k];
+        outputs_[kOutInterior + k] = all[3 + k];
+      }
+    }
     // Particles with a node outside the liquid: a particle split over ranks counts once.
     std::vector<double> mine;
     for (std::size_t p = 0; p < ndf; ++p)
@@ -838,6 +933,48 @@ void FixLBFSFreeSurface::advance_fluid()
   outputs_[kOutMass] = st.mass * m_scale_;
   outputs_[kOutInterface] = static_cast<double>(st.n_interface);
   outputs_[kOutMaxSpeed] = umax;
+  remember_grain_motion();
+}
+
+/* ----------------------------------------------------------------------
+   Buoyancy of the coupled grains (convention physical): Archimedes' force of the immersed part,
+   -rho_f V_imm g with g the liquid's gravity, from the node sums reverse-communicated to the
+   owners (lbfs::buoyancy_load). Added to hforce_; total[0..2] gets this rank's sum.
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::add_grain_buoyancy(double total[3])
+{
+  const double *radius = atom->radius;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & coupled_bit_)) continue;
+    lbfs::SphereImmersion im;
+    im.weight = immersed_[i][0];
+    im.nodes = immersed_[i][1];
+    for (int k = 0; k < 3; ++k) {
+      im.weighted_r[k] = immersed_[i][2 + k];
+      im.r[k] = immersed_[i][5 + k];
+    }
+    const double r = radius[i] / dx_;
+    const lbfs::SphereLoad b = lbfs::buoyancy_load(im, 4.0 / 3.0 * M_PI * r * r * r, 1.0, g_lat_);
+    for (int k = 0; k < 3; ++k) {
+      hforce_[i][k] += b.force[k] * f_scale_;
+      hforce_[i][3 + k] += b.torque[k] * f_scale_ * dx_;
+      total[k] += b.force[k] * f_scale_;
+    }
+  }
+}
+
+// The grains' velocities of this fluid step, for the interior-fluid term of the next one.
+void FixLBFSFreeSurface::remember_grain_motion()
+{
+  if (!physical_grains_ || !coupled_bit_) return;
+  double **v = atom->v, **omega = atom->omega;
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int k = 0; k < 3; ++k) {
+      vprev_[i][k] = v[i][k];
+      vprev_[i][3 + k] = omega ? omega[i][k] : 0.0;
+    }
+  vprev_valid_ = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -1174,8 +1311,10 @@ void FixLBFSFreeSurface::restore_state()
 void FixLBFSFreeSurface::grow_arrays(int nmax)
 {
   memory->grow(hforce_, nmax, 6, "lb/freesurface:hforce");
+  memory->grow(vprev_, nmax, 6, "lb/freesurface:vprev");
+  memory->grow(immersed_, nmax, kImmersed, "lb/freesurface:immersed");
   for (int i = nmax_; i < nmax; ++i)
-    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+    for (int k = 0; k < 6; ++k) hforce_[i][k] = vprev_[i][k] = 0.0;
   nmax_ = nmax;
   array_atom = hforce_;
 }
@@ -1183,25 +1322,29 @@ void FixLBFSFreeSurface::grow_arrays(int nmax)
 void FixLBFSFreeSurface::copy_arrays(int i, int j, int /*delflag*/)
 {
   for (int k = 0; k < 6; ++k) hforce_[j][k] = hforce_[i][k];
+  for (int k = 0; k < 6; ++k) vprev_[j][k] = vprev_[i][k];
 }
 
 int FixLBFSFreeSurface::pack_exchange(int i, double *buf)
 {
   for (int k = 0; k < 6; ++k) buf[k] = hforce_[i][k];
-  return 6;
+  for (int k = 0; k < 6; ++k) buf[6 + k] = vprev_[i][k];
+  return 12;
 }
 
 int FixLBFSFreeSurface::unpack_exchange(int nlocal, double *buf)
 {
   for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = buf[k];
-  return 6;
+  for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = buf[6 + k];
+  return 12;
 }
 
 int FixLBFSFreeSurface::pack_restart(int i, double *buf)
 {
-  buf[0] = 7; // LAMMPS convention: first value = count including itself
+  buf[0] = 13; // LAMMPS convention: first value = count including itself
   for (int k = 0; k < 6; ++k) buf[1 + k] = hforce_[i][k];
-  return 7;
+  for (int k = 0; k < 6; ++k) buf[7 + k] = vprev_[i][k];
+  return 13;
 }
 
 void FixLBFSFreeSurface::unpack_restart(int nlocal, int nth)
@@ -1209,38 +1352,64 @@ void FixLBFSFreeSurface::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
-  ++m;
+  const int count = static_cast<int>(extra[nlocal][m++]);
   for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = extra[nlocal][m++];
+  // Older files (7 values) hold no previous velocities: setup() takes the current ones.
+  if (count >= 13) {
+    for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = extra[nlocal][m++];
+    vprev_valid_ = true;
+  }
 }
 
 int FixLBFSFreeSurface::size_restart(int /*nlocal*/)
 {
-  return 7;
+  return 13;
 }
 
 int FixLBFSFreeSurface::maxsize_restart()
 {
-  return 7;
+  return 13;
+}
+
+// Forward: the previous velocities of the ghosts' owners (a ghost copy may hold the nodes).
+int FixLBFSFreeSurface::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
+                                          int * /*pbc*/)
+{
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 6; ++k) buf[m++] = vprev_[list[i]][k];
+  return m;
+}
+
+void FixLBFSFreeSurface::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i)
+    for (int k = 0; k < 6; ++k) vprev_[i][k] = buf[m++];
 }
 
 int FixLBFSFreeSurface::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; ++i)
+  for (int i = first; i < first + n; ++i) {
     for (int k = 0; k < 6; ++k) buf[m++] = hforce_[i][k];
+    for (int k = 6; k < reverse_width_; ++k) buf[m++] = immersed_[i][k - 6];
+  }
   return m;
 }
 
 void FixLBFSFreeSurface::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     for (int k = 0; k < 6; ++k) hforce_[list[i]][k] += buf[m++];
+    for (int k = 6; k < reverse_width_; ++k) immersed_[list[i]][k - 6] += buf[m++];
+  }
 }
 
 double FixLBFSFreeSurface::memory_usage()
 {
-  double bytes = 6.0 * sizeof(double) * nmax_;
+  double bytes = (6.0 + 6.0 + kImmersed) * sizeof(double) * nmax_;
   if (impl_ && impl_->fluid)
     for (const lbfs::Block &b : impl_->fluid->blocks())
       bytes += static_cast<double>(b.ncells()) * (2 * 19 + 1 + 1 + 4 + 4) * sizeof(double);

@@ -43,12 +43,14 @@ class FixLBFSFreeSurface : public Fix {
   void unpack_restart(int, int) override;
   int size_restart(int) override;
   int maxsize_restart() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
   // Number of entries of the global output vector (documented in docs/fix_lb_freesurface.md).
-  static constexpr int kNumOutputs = 29;
+  static constexpr int kNumOutputs = 35;
 
  private:
   struct Impl; // lbm_core objects (no lbm_core types in this header)
@@ -73,6 +75,9 @@ class FixLBFSFreeSurface : public Fix {
   std::string vtk_prefix_;
   int substeps_ = 1;
   double max_speed_ = 0.1; // lattice speed above which a body triggers a warning
+  // Momentum balance of coupled_group grains (docs/fix_lb_freesurface.md, "convention"):
+  // physical = buoyancy of the immersed part + interior-fluid correction; authors = neither.
+  bool physical_grains_ = true;
 
   // ---- derived units (set by compute_units()) ----
   double dt_lb_ = 0.0, nu_lat_ = 0.0, tau_ = 0.0, g_lat_[3] = {0, 0, 0};
@@ -93,6 +98,10 @@ class FixLBFSFreeSurface : public Fix {
   long long lb_steps_ = 0;
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)
+  double **vprev_ = nullptr;  // per-atom v, omega of the last fluid step (interior fluid)
+  double **immersed_ = nullptr; // per-atom node sums of lbfs::SphereImmersion (transient)
+  bool vprev_valid_ = false;  // vprev_ holds the velocities of a previous step
+  int reverse_width_ = 6;     // values per atom in the reverse communication
   int nmax_ = 0;
   std::vector<double> restart_state_;
 
@@ -102,6 +111,8 @@ class FixLBFSFreeSurface : public Fix {
   void restore_state();
   void advance_fluid();
   void gather_bodies();
+  void add_grain_buoyancy(double total[3]);
+  void remember_grain_motion();
   int count_outside_liquid();
   double max_body_speed();
   void check_body_speed(double speed_lattice, bool at_setup);

@@ -132,3 +132,25 @@ add_test(NAME fix_lb_example_drop
                  -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/example_drop -P ${run_check})
 set_tests_properties(fix_lb_example_hydrostatic fix_lb_example_drop PROPERTIES
                      LABELS "fix;long" ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# Momentum balance of direct-forced grains (buoyancy, interior fluid, added mass): label coupling.
+add_executable(test_fix_lb_coupling test_fix_lb_coupling.cpp)
+target_include_directories(test_fix_lb_coupling PRIVATE "${CMAKE_SOURCE_DIR}/plugin"
+                                                        "${CMAKE_SOURCE_DIR}/tests/common")
+target_link_libraries(test_fix_lb_coupling PRIVATE lbfs_plugin_command GTest::gtest_main
+                                                   lbfs_warnings)
+target_compile_definitions(test_fix_lb_coupling PRIVATE LBFS_PLUGIN_PATH="$<TARGET_FILE:lbfsplugin>")
+add_dependencies(test_fix_lb_coupling lbfsplugin)
+gtest_discover_tests(test_fix_lb_coupling PROPERTIES LABELS "fix;coupling"
+                     ENVIRONMENT "OMP_NUM_THREADS=1" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+if(LBFS_MPIRUN)
+  set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:lmp_lbfs> -log none
+          -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin> -in ${here}/in.neutral_mpi)
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  add_test(NAME fix_lb_neutral_grain_on_rank_border
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=ok
+                   "-DREGEX=LBFS-TEST: neutral grain at rest" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${run_check})
+  set_tests_properties(fix_lb_neutral_grain_on_rank_border PROPERTIES
+                       LABELS "fix;mpi;coupling" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+endif()

@@ -329,26 +329,31 @@ TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
 TEST(FixLBFreeSurface, DirectForcedSphereSettlesAtHasimotoVelocity)
 {
   // Suspended (direct-forced) sphere a = 3 cells in a periodic cube L = 15 cells (L/a = 5),
-  // pushed by F = 40; the fluid gets the opposite force as a uniform body force (so the total
-  // momentum stays zero). Stokes drag with the Hasimoto factor, F = 6 pi mu a_h U_rel K(L/a_h),
-  // with the hydrodynamic radius a_h = 2.578 cells calibrated once for direct forcing at
-  // tau = 1.2 (docs/lbm_core_particles.md); U_rel = U_p (1 + m_p / (rho_f L^3)).
+  // pushed by F = 40; the liquid outside it gets the opposite force, a uniform body force
+  // F / (L^3 - V) on every node (the fix takes the interior nodes' share out of the sphere's
+  // force), so the total momentum stays zero. Stokes drag with the Hasimoto factor,
+  // F = 6 pi mu a_h U_rel K(L/a_h), with the hydrodynamic radius a_h = 2.529 cells of the
+  // surface drag calibrated once for direct forcing at tau = 1.2
+  // (ParticlesDrag.DirectForcedSphereHasimoto); U_rel = U_p (1 - V/L^3 + m_p / (rho_f L^3)),
+  // the superficial velocity of the outside liquid relative to the sphere from zero momentum
+  // of sphere + outside liquid (the slaved interior fluid is not the sphere's).
   Instance lmp;
   lmp.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
             "region box block 0 3 0 3 0 3", "create_box 1 box", "timestep 1e-3",
             "create_atoms 1 single 1.54 1.48 1.53", "set atom 1 diameter 1.2 density 2.0",
             "group p id 1"});
+  const double vol = 4.0 / 3.0 * M_PI * 0.6 * 0.6 * 0.6;
   lmp.cmd("fix lb all lb/freesurface dx 0.2 tau 1.2 density 1.0 gravity 0 0 " +
-          std::to_string(40.0 / 27.0) + " coupled_group p");
+          std::to_string(40.0 / (27.0 - vol)) + " coupled_group p");
   lmp.cmds({"fix push p addforce 0 0 -40", "fix nve p nve/sphere", "variable vz equal vz[1]",
             "fix av all ave/time 1 2000 3000 v_vz f_lb[3]", "run 3000"});
   const double up = -lmp.fixv("av", 1);
-  const double mu = (1.2 - 0.5) / 3.0 * 0.04 / 1e-3, ah = 2.578 * 0.2, l = 3.0;
+  const double mu = (1.2 - 0.5) / 3.0 * 0.04 / 1e-3, ah = 2.529 * 0.2, l = 3.0;
   const double c = 4.0 * M_PI / 3.0 * std::pow(ah / l, 3);
   const double k = 1.0 / (1.0 - 1.7601 * std::cbrt(c) + c - 1.5593 * c * c +
                           3.9799 * std::pow(c, 8.0 / 3.0) - 3.0734 * std::pow(c, 10.0 / 3.0));
   const double mp = 2.0 * 4.0 / 3.0 * M_PI * 0.6 * 0.6 * 0.6;
-  const double expected = 40.0 / (6.0 * M_PI * mu * ah * k) / (1.0 + mp / 27.0);
+  const double expected = 40.0 / (6.0 * M_PI * mu * ah * k) / (1.0 - vol / 27.0 + mp / 27.0);
   std::printf("[ settling ] U_p %.6f expected %.6f (%.2f %%), Re %.3f\n", up, expected,
               100.0 * (up / expected - 1.0), up * 1.2 / mu);
   EXPECT_NEAR(up / expected, 1.0, 0.05);

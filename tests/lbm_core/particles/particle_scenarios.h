@@ -78,6 +78,9 @@ struct DragResult {
   double body_force = 0.0;     // total driving force on the fluid (steady balance)
   double u_mean = 0.0;         // superficial mean velocity (solid nodes count as 0)
   double f_over = 0.0;         // F / (6 pi mu U)
+  // Direct forcing: the force on the particle's surface, F + buoyancy_load (the body force on
+  // the slaved interior fluid taken out; fluid.md 7); bounce-back: F.
+  double surface_force = 0.0, f_over_surface = 0.0;
 };
 
 // Fixed sphere of radius a at the centre of a periodic cube L, fluid driven along x by a uniform
@@ -120,6 +123,11 @@ inline DragResult stokes_drag(int l, double a, bool direct, double tau = 1.2, do
     });
     r.u_mean = sum / (static_cast<double>(l) * l * l);
     r.force = direct ? df->loads()[0].force[0] : bb->loads()[0].force[0];
+    r.surface_force = r.force;
+    if (direct) {
+      const double gv[3] = {g, 0.0, 0.0};
+      r.surface_force += buoyancy_load(df->immersion()[0], 4.0 / 3.0 * M_PI * a * a * a, p.rho0, gv).force[0];
+    }
     // Direct forcing: the body force also acts on the nodes inside the particle.
     r.body_force = g * (direct ? static_cast<double>(l) * l * l : static_cast<double>(nfluid));
     if (chunk > 3 && std::abs(r.u_mean - u_old) < 1e-5 * std::abs(r.u_mean)) break;
@@ -127,6 +135,7 @@ inline DragResult stokes_drag(int l, double a, bool direct, double tau = 1.2, do
   }
   const double mu = p.rho0 * p.viscosity();
   r.f_over = r.force / (6.0 * M_PI * mu * r.u_mean);
+  r.f_over_surface = r.surface_force / (6.0 * M_PI * mu * r.u_mean);
   return r;
 }
 

@@ -134,6 +134,15 @@ TEST(ParticlesDrag, DirectForcedSphereHasimoto)
   EXPECT_GT(ah, a - 2.0);
   EXPECT_LT(ah, a + 0.5);
   EXPECT_NEAR(r2.f_over / pred, 1.0, 0.03);
+  // The drag proper, on the surface (the interior fluid's body force taken out, as the
+  // physical convention of fix lb/freesurface does): its own a_h predicts L = 24 as well, to
+  // 4 % like the bounce-back sphere's surface force (measured 3.7 %).
+  const double ahs = calibrate_radius(r1.f_over_surface, 15);
+  const double preds = ahs * hasimoto_k(24 / ahs);
+  std::printf("[ DF drag, surface ] a_h %.4f  L=24: measured %.4f predicted %.4f (%.2f %%)\n", ahs,
+              r2.f_over_surface, preds, 100.0 * (r2.f_over_surface / preds - 1.0));
+  EXPECT_LT(ahs, ah);
+  EXPECT_NEAR(r2.f_over_surface / preds, 1.0, 0.04);
 }
 
 // Added-mass start: a sphere of density 4 released from rest in liquid at rest (net weight
