@@ -233,6 +233,13 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "Illegal fix lb/freesurface command: substeps must be >= 1, got {}",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (kw == "md_substeps") {
+      need(iarg, 1, "md_substeps", "the number of MD steps per LB step (integer >= 1)");
+      md_substeps_ = integer("md_substeps", arg[iarg + 1]);
+      if (md_substeps_ < 1)
+        error->all(FLERR, "Illegal fix lb/freesurface command: md_substeps must be >= 1, got {}",
+                   arg[iarg + 1]);
+      iarg += 2;
     } else if (kw == "convention") {
       need(iarg, 1, "convention", "physical or authors");
       const std::string c = arg[iarg + 1];
@@ -259,7 +266,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR,
                  "Illegal fix lb/freesurface command: unknown keyword {} (allowed: dx nu tau "
                  "density atmosphere gravity fill_height region walls coupled_group "
-                 "bounceback_group collision vtk substeps convention max_speed)",
+                 "bounceback_group collision vtk substeps md_substeps convention max_speed)",
                  kw);
     }
   }
@@ -268,6 +275,11 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   if (nu_given_ == tau_given_)
     error->all(FLERR, "Illegal fix lb/freesurface command: give exactly one of nu or tau");
   if (rho_f_ <= 0.0) error->all(FLERR, "Illegal fix lb/freesurface command: density is required");
+  if (substeps_ > 1 && md_substeps_ > 1)
+    error->all(FLERR, "Illegal fix lb/freesurface command: substeps {} and md_substeps {}: give "
+                      "at most one of them > 1 (several LB steps per MD step, or several MD "
+                      "steps per LB step)",
+               substeps_, md_substeps_);
   if (!coupled_group_.empty() && coupled_group_ == bb_group_)
     error->all(FLERR, "Illegal fix lb/freesurface command: coupled_group and bounceback_group "
                       "must differ");
@@ -377,12 +389,12 @@ void FixLBFSFreeSurface::parse_walls(int narg, char **arg, int &iarg)
 
 /* ----------------------------------------------------------------------
    units: LAMMPS in, lattice inside. Lattice density 1 is rho_f, lattice spacing dx,
-   lattice step dt_lb = dt / substeps.
+   lattice step dt_lb = dt md_substeps / substeps.
 ------------------------------------------------------------------------- */
 
 void FixLBFSFreeSurface::compute_units()
 {
-  dt_lb_ = update->dt / substeps_;
+  dt_lb_ = update->dt * md_substeps_ / substeps_;
   if (nu_given_) {
     nu_lat_ = nu_ * dt_lb_ / (dx_ * dx_);
     tau_ = 0.5 + 3.0 * nu_lat_;
@@ -662,12 +674,13 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     utils::logmesg(
         lmp,
         "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
-        "  dx = {:.6g}, dt_LB = {:.6g} ({} substep(s) per MD step), density = {:.6g}\n"
+        "  dx = {:.6g}, dt_LB = {:.6g} ({} LB step(s) per MD step, {} MD step(s) per LB step), "
+        "density = {:.6g}\n"
         "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
         "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
         "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n",
         id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
-        comm->procgrid[2], dx_, dt_lb_, substeps_, rho_f_, nu_lat_, tau_,
+        comm->procgrid[2], dx_, dt_lb_, substeps_, md_substeps_, rho_f_, nu_lat_, tau_,
         collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1], g_lat_[2], mu_, rho_gas_, body,
         body * std::sqrt(3.0));
   }
@@ -733,10 +746,28 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
 
 void FixLBFSFreeSurface::post_force(int /*vflag*/)
 {
+  // md_substeps n: the fluid advances on every n-th MD step (by Delta t_LB = n Delta t); in
+  // between the grains and bodies get the hydrodynamic forces of its last step again, so the
+  // impulse over the n MD steps is that of the LB step.
+  if (md_substeps_ > 1 && update->ntimestep % md_substeps_ != 0) {
+    apply_hydro_forces();
+    return;
+  }
   const double body = max_body_speed() / u_scale_;
   check_body_speed(body, false);
   advance_fluid();
   outputs_[kOutBodySpeed] = body;
+}
+
+void FixLBFSFreeSurface::apply_hydro_forces()
+{
+  double **f = atom->f;
+  double **torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    for (int k = 0; k < 3; ++k) f[i][k] += hforce_[i][k];
+    if (torque)
+      for (int k = 0; k < 3; ++k) torque[i][k] += hforce_[i][3 + k];
+  }
 }
 
 /* ---------------------------------------------------------------------- */

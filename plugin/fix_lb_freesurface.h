@@ -73,7 +73,8 @@ class FixLBFSFreeSurface : public Fix {
   int collision_ = 1; // 0 bgk, 1 trt
   int vtk_every_ = 0;
   std::string vtk_prefix_;
-  int substeps_ = 1;
+  int substeps_ = 1;    // LB steps per MD step
+  int md_substeps_ = 1; // MD steps per LB step
   double max_speed_ = 0.1; // lattice speed above which a body triggers a warning
   // Momentum balance of coupled_group grains (docs/fix_lb_freesurface.md, "convention"):
   // physical = buoyancy of the immersed part + interior-fluid correction; authors = neither.
@@ -112,6 +113,7 @@ class FixLBFSFreeSurface : public Fix {
   void advance_fluid();
   void gather_bodies();
   void add_grain_buoyancy(double total[3]);
+  void apply_hydro_forces();
   void remember_grain_motion();
   int count_outside_liquid();
   double max_body_speed();

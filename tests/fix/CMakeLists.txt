@@ -154,3 +154,8 @@ if(LBFS_MPIRUN)
   set_tests_properties(fix_lb_neutral_grain_on_rank_border PROPERTIES
                        LABELS "fix;mpi;coupling" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
+lbfs_fix_error(substeps_and_md_substeps
+  "Illegal fix lb/freesurface command: substeps 2 and md_substeps 3: give at most one of them > 1"
+  "${good} substeps 2 md_substeps 3")
+lbfs_fix_error(convention "Illegal fix lb/freesurface command: convention ideal \\(allowed: physical, authors\\)"
+  "${good} convention ideal")
