@@ -175,3 +175,30 @@ add_test(NAME fix_lb_example_drop
                  -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/example_drop -P ${run_check})
 set_tests_properties(fix_lb_example_hydrostatic fix_lb_example_drop PROPERTIES
                      LABELS "fix;long" ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# Momentum balance of direct-forced grains (buoyancy, interior fluid, added mass): label coupling.
+add_executable(test_fix_lb_coupling test_fix_lb_coupling.cpp)
+target_include_directories(test_fix_lb_coupling PRIVATE "${CMAKE_SOURCE_DIR}/plugin"
+                                                        "${CMAKE_SOURCE_DIR}/tests/common")
+target_link_libraries(test_fix_lb_coupling PRIVATE lbfs_plugin_command GTest::gtest_main
+                                                   lbfs_warnings)
+target_compile_definitions(test_fix_lb_coupling PRIVATE LBFS_PLUGIN_PATH="$<TARGET_FILE:lbfsplugin>")
+add_dependencies(test_fix_lb_coupling lbfsplugin)
+gtest_discover_tests(test_fix_lb_coupling PROPERTIES LABELS "fix;coupling"
+                     ENVIRONMENT "OMP_NUM_THREADS=1" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+if(LBFS_MPIRUN)
+  set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:lmp_lbfs> -log none
+          -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin> -in ${here}/in.neutral_mpi)
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  add_test(NAME fix_lb_neutral_grain_on_rank_border
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=ok
+                   "-DREGEX=LBFS-TEST: neutral grain at rest" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${run_check})
+  set_tests_properties(fix_lb_neutral_grain_on_rank_border PROPERTIES
+                       LABELS "fix;mpi;coupling" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+endif()
+lbfs_fix_error(substeps_and_md_substeps
+  "Illegal fix lb/freesurface command: substeps 2 and md_substeps 3: give at most one of them > 1"
+  "${good} substeps 2 md_substeps 3")
+lbfs_fix_error(convention "Illegal fix lb/freesurface command: convention ideal \\(allowed: physical, authors\\)"
+  "${good} convention ideal")
