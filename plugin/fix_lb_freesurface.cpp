@@ -60,15 +60,6 @@ constexpr int kFacePeriodic = 0, kFaceNoSlip = 1, kFaceFreeSlip = 2;
 const char *const kFaceNames[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 const char *const kFaceTypeNames[3] = {"periodic", "noslip", "freeslip"};
 
-// Layout of the restart record (doubles): a header, then per cell in global order (x fastest)
-// kCellRecord values: 19 PDFs of the current grid, flag word, fill, mass, macro (4), excess (4).
-constexpr double kRestartMagic = 20211205.0;
-constexpr double kRestartVersion = 2.0;
-// Header: magic, version, nx, ny, nz, values per cell, pool, LB steps, tau, header length,
-// then the output vector of the last step (so thermo after a restart continues seamlessly).
-constexpr int kHeader = 10 + FixLBFSFreeSurface::kNumOutputs;
-constexpr int kCellRecord = lbfs::d3q19::kQ + 1 + 1 + 1 + 4 + 4;
-
 // Output vector indices (0-based here, 1-based in the docs).
 constexpr int kOutBodyForce = 0;  // 3
 constexpr int kOutBodyTorque = 3; // 3
@@ -277,6 +268,7 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   peratom_freq = 1;
   restart_global = 1;
   restart_peratom = 1;
+  restart_file = 1; // the lattice: fix_lb_freesurface_restart.cpp
   comm_reverse = 6;
   nevery = 1;
   zero_outputs();
@@ -1019,151 +1011,11 @@ void *FixLBFSFreeSurface::extract(const char *name, int &dim)
   return nullptr;
 }
 
-/* ----------------------------------------------------------------------
-   restart: the full fluid state gathered to rank 0 in global cell order (x fastest), so a
-   restart file is independent of the number of ranks that wrote or reads it.
-------------------------------------------------------------------------- */
-
-void FixLBFSFreeSurface::write_restart(FILE *fp)
+// write_restart(), write_restart_file(), restart(), restore_state():
+// fix_lb_freesurface_restart.cpp.
+lbfs::Fluid &FixLBFSFreeSurface::fluid()
 {
-  if (!built_) { // no fluid yet: write a header-only record
-    if (comm->me == 0) {
-      double hdr[kHeader] = {kRestartMagic, kRestartVersion, 0, 0, 0, 0, 0, 0, 0, kHeader};
-      int size = kHeader * sizeof(double);
-      fwrite(&size, sizeof(int), 1, fp);
-      fwrite(hdr, sizeof(double), kHeader, fp);
-    }
-    return;
-  }
-  lbfs::Fluid &fl = *impl_->fluid;
-  const lbfs::Block &b = fl.blocks()[0];
-  const lbfs::Int3 e = b.extent();
-  const std::size_t nc = b.ncells();
-  const long long nmine = static_cast<long long>(e.x) * e.y * e.z;
-  std::vector<double> mine(static_cast<std::size_t>(nmine) * kCellRecord);
-  std::size_t k = 0;
-  for (int z = 0; z < e.z; ++z)
-    for (int y = 0; y < e.y; ++y)
-      for (int x = 0; x < e.x; ++x) {
-        const std::size_t c = b.index(x, y, z);
-        for (int i = 0; i < lbfs::d3q19::kQ; ++i) mine[k++] = b.f(i, c);
-        mine[k++] = b.flags[c];
-        mine[k++] = b.fill[c];
-        mine[k++] = b.mass[c];
-        for (int q = 0; q < 4; ++q) mine[k++] = b.macro[q * nc + c];
-        for (int q = 0; q < 4; ++q) mine[k++] = b.excess[q * nc + c];
-      }
-  const double pool = fl.halo().sum(fl.excess_pool());
-  const auto boxes = fl.halo().all_boxes();
-  const long long ntotal = static_cast<long long>(nglobal_[0]) * nglobal_[1] * nglobal_[2];
-  const long long ndoubles = kHeader + ntotal * kCellRecord;
-  if (ndoubles * 8 > 2000000000LL)
-    error->all(FLERR,
-               "Fix lb/freesurface: the fluid state ({} cells) is too large for a LAMMPS "
-               "restart record (2 GB)",
-               ntotal);
-
-  const int nprocs = comm->nprocs;
-  std::vector<int> counts(nprocs), displs(nprocs);
-  for (int p = 0; p < nprocs; ++p) {
-    counts[p] = static_cast<int>(boxes[p][1].volume() * kCellRecord);
-    displs[p] = p == 0 ? 0 : displs[p - 1] + counts[p - 1];
-  }
-  std::vector<double> gathered;
-  if (comm->me == 0) gathered.resize(static_cast<std::size_t>(ntotal) * kCellRecord);
-  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, gathered.data(),
-              counts.data(), displs.data(), MPI_DOUBLE, 0, world);
-  if (comm->me != 0) return;
-
-  std::vector<double> out(static_cast<std::size_t>(ndoubles));
-  out[0] = kRestartMagic;
-  out[1] = kRestartVersion;
-  out[2] = nglobal_[0];
-  out[3] = nglobal_[1];
-  out[4] = nglobal_[2];
-  out[5] = kCellRecord;
-  out[6] = pool;
-  out[7] = static_cast<double>(lb_steps_);
-  out[8] = tau_;
-  out[9] = kHeader;
-  for (int q = 0; q < kNumOutputs; ++q) out[10 + q] = outputs_[q];
-  for (int p = 0; p < nprocs; ++p) {
-    const lbfs::Int3 o = boxes[p][0], ex = boxes[p][1];
-    const double *src = gathered.data() + displs[p];
-    for (int z = 0; z < ex.z; ++z)
-      for (int y = 0; y < ex.y; ++y)
-        for (int x = 0; x < ex.x; ++x) {
-          const long long gidx =
-              (o.x + x) + static_cast<long long>(nglobal_[0]) *
-                              ((o.y + y) + static_cast<long long>(nglobal_[1]) * (o.z + z));
-          std::memcpy(&out[kHeader + gidx * kCellRecord], src, kCellRecord * sizeof(double));
-          src += kCellRecord;
-        }
-  }
-  const int size = static_cast<int>(ndoubles * sizeof(double));
-  fwrite(&size, sizeof(int), 1, fp);
-  fwrite(out.data(), sizeof(double), out.size(), fp);
-}
-
-void FixLBFSFreeSurface::restart(char *buf)
-{
-  const double *d = reinterpret_cast<const double *>(buf);
-  if (d[0] != kRestartMagic || d[1] != kRestartVersion)
-    error->all(FLERR,
-               "Fix lb/freesurface: the restart record is not an lb/freesurface state "
-               "of version {}",
-               kRestartVersion);
-  const long long n =
-      static_cast<long long>(d[2]) * static_cast<long long>(d[3]) * static_cast<long long>(d[4]);
-  if (n == 0) return; // written before the first run: nothing to restore
-  if (static_cast<int>(d[9]) != kHeader)
-    error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}", d[9],
-               kHeader);
-  if (static_cast<int>(d[5]) != kCellRecord)
-    error->all(FLERR, "Fix lb/freesurface: restart record has {} values per cell, expected {}",
-               d[5], kCellRecord);
-  restart_state_.assign(d, d + kHeader + n * kCellRecord);
-}
-
-void FixLBFSFreeSurface::restore_state()
-{
-  const double *d = restart_state_.data();
-  for (int a = 0; a < 3; ++a)
-    if (static_cast<int>(d[2 + a]) != nglobal_[a])
-      error->all(FLERR,
-                 "Fix lb/freesurface: the restart file holds a {} x {} x {} lattice, "
-                 "this box and dx give {} x {} x {}",
-                 d[2], d[3], d[4], nglobal_[0], nglobal_[1], nglobal_[2]);
-  if (std::fabs(d[8] - tau_) > 1e-12 * tau_ && comm->me == 0)
-    error->warning(FLERR, "Fix lb/freesurface: tau changed from {} (restart file) to {}", d[8],
-                   tau_);
-  lbfs::Fluid &fl = *impl_->fluid;
-  lbfs::Block &b = fl.blocks()[0];
-  const lbfs::Int3 e = b.extent(), o = b.offset();
-  const std::size_t nc = b.ncells();
-  for (int z = 0; z < e.z; ++z)
-    for (int y = 0; y < e.y; ++y)
-      for (int x = 0; x < e.x; ++x) {
-        const long long gidx =
-            (o.x + x) + static_cast<long long>(nglobal_[0]) *
-                            ((o.y + y) + static_cast<long long>(nglobal_[1]) * (o.z + z));
-        const double *r = d + kHeader + gidx * kCellRecord;
-        const std::size_t c = b.index(x, y, z);
-        for (int i = 0; i < lbfs::d3q19::kQ; ++i) b.f(i, c) = *r++;
-        b.flags[c] = static_cast<std::uint16_t>(*r++);
-        b.fill[c] = *r++;
-        b.mass[c] = *r++;
-        for (int q = 0; q < 4; ++q) b.macro[q * nc + c] = *r++;
-        for (int q = 0; q < 4; ++q) b.excess[q * nc + c] = *r++;
-      }
-  fl.pool_ref() = comm->me == 0 ? d[6] : 0.0;
-  lb_steps_ = static_cast<long long>(d[7]);
-  for (int k = 0; k < kNumOutputs; ++k) outputs_[k] = d[10 + k];
-  for (lbfs::Field f : {lbfs::Field::kFlags, lbfs::Field::kPdf, lbfs::Field::kFill,
-                        lbfs::Field::kMass, lbfs::Field::kMacro, lbfs::Field::kExcess})
-    fl.halo().exchange(f);
-  restart_state_.clear();
-  restart_state_.shrink_to_fit();
+  return *impl_->fluid;
 }
 
 /* ----------------------------------------------------------------------

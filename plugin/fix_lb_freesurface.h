@@ -16,7 +16,12 @@ FixStyle(lb/freesurface,FixLBFSFreeSurface);
 
 #include <memory>
 #include <string>
+#include <cstdint>
 #include <vector>
+
+namespace lbfs {
+class Fluid;
+}
 
 namespace LAMMPS_NS {
 
@@ -32,7 +37,9 @@ class FixLBFSFreeSurface : public Fix {
   double compute_vector(int) override;
   void *extract(const char *, int &) override;
 
+  // restart: fix_lb_freesurface_restart.cpp (the lattice in a side file, MPI-IO)
   void write_restart(FILE *) override;
+  void write_restart_file(const char *) override;
   void restart(char *) override;
 
   void grow_arrays(int) override;
@@ -94,12 +101,16 @@ class FixLBFSFreeSurface : public Fix {
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)
   int nmax_ = 0;
-  std::vector<double> restart_state_;
+  std::vector<double> restart_state_; // the record read by restart(), until restore_state()
+  std::string lattice_file_;          // its side file
+  std::uint64_t lattice_checksum_ = 0; // of the state write_restart() recorded
+  long lattice_name_at_ = -1;          // rank 0: where the side file's name goes in the record
 
   void parse_walls(int narg, char **arg, int &iarg);
   void map_lattice(int offset[3], int extent[3]);
   void build_lattice();
   void restore_state();
+  lbfs::Fluid &fluid(); // for the restart unit (Impl is private to fix_lb_freesurface.cpp)
   void advance_fluid();
   void gather_bodies();
   int count_outside_liquid();

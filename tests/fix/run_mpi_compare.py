@@ -5,7 +5,7 @@ Runs tests/fix/in.mpi (a dense impactor falling through the free surface of a sl
 four direct-forced suspended particles, two across sub-domain borders) and compares with the
 serial run:
   * the fluid state (all PDFs, flags, fill, mass, macro, excess of every cell, taken from the
-    rank-count independent restart record of the fix) - max |diff| <= FLUID_TOL;
+    rank-count independent lattice restart file of the fix) - max |diff| <= FLUID_TOL;
   * the thermo outputs (fix forces, mass, interface count, positions) - relative <= OUT_TOL.
 Differences come only from the summation order of MPI reductions (loads of bodies split over
 ranks, reverse communication of ghost forces); the fluid kernels themselves are bitwise equal
@@ -33,8 +33,10 @@ def fluid_record(path):
         sys.exit(f"no lb/freesurface record in {path}")
     h = struct.unpack_from("<10d", b, i)
     n = int(h[2] * h[3] * h[4] * h[5])
-    # the cells only: the header also holds the last outputs (MPI reductions: round-off)
-    return struct.unpack_from(f"<{n}d", b, i + 8 * int(h[9]))
+    # the cells only, from the side file the record names (after its 64-byte header); the
+    # record's header also holds the last outputs (MPI reductions: round-off)
+    side = b[i + 8 * int(h[9]):].split(b"\0", 1)[0].decode()
+    return struct.unpack_from(f"<{n}d", open(side, "rb").read(), 64)
 
 
 def run(np_, grid):

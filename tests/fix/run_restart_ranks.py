@@ -1,49 +1,78 @@
 #!/usr/bin/python3
-"""fix lb/freesurface: restart files are independent of the rank count.
+"""fix lb/freesurface: a restart written on P ranks continues on Q ranks like the serial run.
 
-Reference: 200 steps on 1 rank (written at 100, continued on 1 rank). Then: written by 2 ranks,
-continued on 1 and on 4; written by 4 ranks, continued on 2. The fluid record at the end must
-match the reference within TOL (round-off of the MPI reductions of the impactor's load; the
-restart itself is exact: the record is in global cell order).
+Reference: the uninterrupted serial run of 200 steps. Each chain writes a restart at step 100
+on P ranks (the lattice goes to the side file <restart>.lbfs, MPI-IO, each rank its sub-box)
+and continues it on Q ranks to step 200. The lattice at the end must match the reference
+within TOL: the restart itself is exact (global cell order), the runs on several ranks differ
+from the serial one by the round-off of the MPI reductions of the impactor's load (the same
+tolerance as the serial-vs-MPI test). Then a side file that is missing, belongs to another
+record or is truncated must stop the reading run with a message naming the file.
 usage: run_restart_ranks.py LMP PLUGIN INPUT [TOL]
 """
-import os, struct, subprocess, sys
+import os, re, shutil, struct, subprocess, sys
 
 lmp, plugin, inp = sys.argv[1:4]
 TOL = float(sys.argv[4]) if len(sys.argv) > 4 else 1e-11
 env = dict(os.environ, OMP_NUM_THREADS="1")
 
 
-def run(np_, stage, name):
+def run(np_, stage, name, nsteps=100, fail=False):
     cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_), lmp, "-log",
-           "none", "-nocite", "-screen", "none", "-var", "lbfs_plugin", plugin, "-var", "stage",
-           stage, "-var", "name", name, "-var", "nsteps", "100", "-in", inp]
+           "none", "-nocite", "-var", "lbfs_plugin", plugin, "-var", "stage", stage, "-var",
+           "name", name, "-var", "nsteps", str(nsteps), "-in", inp]
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
-    if p.returncode != 0:
-        sys.exit(f"{' '.join(cmd)} failed:\n{p.stdout}\n{p.stderr}")
+    if (p.returncode != 0) != fail:
+        sys.exit(f"{' '.join(cmd)} {'did not fail' if fail else 'failed'}:\n{p.stdout}\n{p.stderr}")
+    return p.stdout + p.stderr
 
 
-def record(path):
+def lattice(path):
+    """The cells of the side file of restart file `path` (its name is in the fix's record)."""
     b = open(path, "rb").read()
     i = b.find(struct.pack("<d", 20211205.0))
-    h = struct.unpack_from("<10d", b, i)
-    return struct.unpack_from(f"<{int(h[2] * h[3] * h[4] * h[5])}d", b, i + 8 * int(h[9]))
+    h = struct.unpack_from("<12d", b, i)
+    assert h[1] == 3.0, f"{path}: record version {h[1]}"
+    name = b[i + 8 * int(h[9]):].split(b"\0", 1)[0].decode()
+    side = open(name, "rb").read()
+    magic, version, nx, ny, nz, nval, _, hbytes = struct.unpack_from("<8sqqqqqQq", side, 0)
+    assert magic == b"LBFSLAT\0" and (nx, ny, nz, nval) == tuple(int(x) for x in h[2:6])
+    assert len(side) == hbytes + 8 * nx * ny * nz * nval, f"{name}: length"
+    return name, struct.unpack_from(f"<{nx * ny * nz * nval}d", side, hbytes)
 
 
 def chain(np_write, np_read):
     name = f"rr_w{np_write}_r{np_read}"
     run(np_write, "write", name)
     run(np_read, "read", name)
-    return record(name + "_end.restart")
+    return name
 
 
-ref = chain(1, 1)
+run(1, "full", "rr_full", nsteps=200)
+_, ref = lattice("rr_full_end.restart")
 ok = True
-for w, r in [(2, 1), (2, 4), (4, 2)]:
-    rec = chain(w, r)
+for w, r in [(1, 2), (2, 1), (2, 4), (4, 2)]:
+    name = chain(w, r)
+    _, rec = lattice(name + "_end.restart")
     d = max(abs(a - b) for a, b in zip(ref, rec))
     bad = d > TOL or len(rec) != len(ref)
     ok = ok and not bad
-    print(f"written on {w} ranks, continued on {r}: fluid max|diff| vs serial {d:.3e} "
-          f"(tol {TOL}) {'FAIL' if bad else 'ok'}")
+    print(f"written on {w} ranks, continued on {r}: lattice max|diff| vs uninterrupted serial "
+          f"{d:.3e} (tol {TOL}, {len(rec)} values) {'FAIL' if bad else 'ok'}")
+
+# A broken side file stops the run at the fix command, naming the file.
+side, _ = lattice("rr_w1_r2_half.restart")
+end, _ = lattice("rr_w1_r2_end.restart")
+cases = [("truncated", lambda: os.truncate(side, os.path.getsize(side) // 2),
+          r"'%s' has \d+ bytes, expected \d+" % re.escape(side)),
+         ("another record's", lambda: shutil.copyfile(end, side),
+          r"'%s' belongs to another restart record" % re.escape(side)),
+         ("missing", lambda: os.remove(side),
+          r"opening of the lattice restart file '%s' failed" % re.escape(side))]
+for what, spoil, regex in cases:
+    spoil()
+    out = run(2, "read", "rr_w1_r2", fail=True)
+    bad = not re.search(regex, out)
+    ok = ok and not bad
+    print(f"{what} side file: {'FAIL, no message ' + regex if bad else 'refused with its name'}")
 sys.exit(0 if ok else 1)

@@ -47,22 +47,30 @@ struct Instance {
   double var(const char *name) { return lammps_get_thermo(handle, name); }
 };
 
-// The fluid record of a restart file (from the lb/freesurface magic number): header + cells;
-// header[9] is the header length.
+// The fluid state of a restart file: the header of the fix's record (from the lb/freesurface
+// magic number; header[9] is its length), then the cells of the lattice side file the record
+// names (after its 64-byte header). Empty if either is missing.
 std::vector<double> fluid_record(const std::string &path)
 {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto slurp = [](const std::string &p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string bytes = slurp(path);
   const double magic = 20211205.0;
   std::string key(reinterpret_cast<const char *>(&magic), sizeof(double));
   const std::size_t at = bytes.find(key);
   if (at == std::string::npos) return {};
   double hdr[10];
   std::memcpy(hdr, bytes.data() + at, sizeof hdr);
-  const std::size_t n = static_cast<std::size_t>(hdr[9]) +
-                        static_cast<std::size_t>(hdr[2] * hdr[3] * hdr[4] * hdr[5]);
-  std::vector<double> out(n);
-  std::memcpy(out.data(), bytes.data() + at, n * sizeof(double));
+  const std::size_t nh = static_cast<std::size_t>(hdr[9]);
+  const std::size_t ncell = static_cast<std::size_t>(hdr[2] * hdr[3] * hdr[4] * hdr[5]);
+  const std::string side = slurp(bytes.c_str() + at + nh * sizeof(double)); // NUL-terminated
+  const std::size_t kSideHeader = 64;
+  if (side.size() != kSideHeader + ncell * sizeof(double)) return {};
+  std::vector<double> out(nh + ncell);
+  std::memcpy(out.data(), bytes.data() + at, nh * sizeof(double));
+  std::memcpy(out.data() + nh, side.data() + kSideHeader, ncell * sizeof(double));
   return out;
 }
 

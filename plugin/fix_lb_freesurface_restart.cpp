@@ -1,0 +1,192 @@
+/* ----------------------------------------------------------------------
+   LBFS: fix lb/freesurface, restart. The small global state goes into the fix's record in the
+   LAMMPS restart file; the lattice goes into a side file "<restart file>.lbfs" that all ranks
+   write and read together with MPI-IO, each only its own sub-box (lbfs_fluid_restart.h).
+   Nothing is gathered on one rank, and a run written on P ranks continues on any Q ranks.
+
+   LAMMPS (29Sep2021) calls write_restart(fp) on every rank while it writes the fix records,
+   before it knows the fix wants a file of its own, and write_restart_file(name) on every rank
+   after the restart file is closed. So write_restart() writes the record with an empty name
+   field and remembers where it is; write_restart_file() writes the side file and then rank 0
+   fills in its name. Reading: restart(record) on every rank at the `fix` command (the side
+   file is checked there), restore_state() once the lattice exists.
+------------------------------------------------------------------------- */
+
+#include "fix_lb_freesurface.h"
+
+#include "lbfs_fluid_restart.h"
+
+#include "lbm_core/fluid.h"
+
+#include "comm.h"
+#include "error.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+// The fix's record, in doubles: magic, version, nx, ny, nz, values per cell, pool, LB steps,
+// tau, header length, lattice checksum (its 64 bits), side file bytes, then the output vector
+// of the last step (so thermo after a restart continues seamlessly); then kNameBytes chars:
+// the side file's name as written (NUL-terminated).
+constexpr double kRestartMagic = 20211205.0;
+// 2: the whole lattice inside the record (LBFS before the side file); refused with a message.
+constexpr double kRestartVersion = 3.0;
+constexpr int kHeader = 12 + FixLBFSFreeSurface::kNumOutputs;
+constexpr int kNameBytes = 4096;
+constexpr int kRecordBytes = kHeader * static_cast<int>(sizeof(double)) + kNameBytes;
+
+lbfs::Int3 size_of(const int n[3])
+{
+  return {n[0], n[1], n[2]};
+}
+
+// The header file LAMMPS wrote for `file` (a '%' in the name: multiprocessor files).
+std::string header_file(const std::string &file)
+{
+  std::string h = file;
+  const auto pct = h.find('%');
+  if (pct != std::string::npos) h.replace(pct, 1, "base");
+  return h;
+}
+
+} // namespace
+
+void FixLBFSFreeSurface::write_restart(FILE *fp)
+{
+  double hdr[kHeader] = {kRestartMagic, kRestartVersion};
+  hdr[9] = kHeader;
+  if (built_) { // else: no fluid yet, a record of zero cells
+    lbfs::Fluid &fl = fluid();
+    const lbfs::Int3 n = size_of(nglobal_);
+    hdr[2] = n.x;
+    hdr[3] = n.y;
+    hdr[4] = n.z;
+    hdr[5] = lbfs::kCellValues;
+    hdr[6] = fl.halo().sum(fl.excess_pool());
+    hdr[7] = static_cast<double>(lb_steps_);
+    hdr[8] = tau_;
+    lattice_checksum_ = lbfs::lattice_checksum(fl.blocks()[0], n, world);
+    std::memcpy(&hdr[10], &lattice_checksum_, sizeof(double));
+    hdr[11] = static_cast<double>(lbfs::lattice_file_bytes(n));
+    for (int q = 0; q < kNumOutputs; ++q) hdr[12 + q] = outputs_[q];
+  }
+  if (comm->me != 0) return;
+  const char name[kNameBytes] = {0}; // filled in by write_restart_file()
+  const int size = kRecordBytes;
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(hdr, sizeof(double), kHeader, fp);
+  lattice_name_at_ = built_ ? ftell(fp) : -1;
+  fwrite(name, 1, kNameBytes, fp);
+}
+
+void FixLBFSFreeSurface::write_restart_file(const char *file)
+{
+  if (!built_) return;
+  const std::string head = header_file(file), side = head + ".lbfs";
+  if (side.size() >= static_cast<std::size_t>(kNameBytes))
+    error->all(FLERR, "Fix lb/freesurface: restart file name '{}' is longer than {} characters",
+               side, kNameBytes - 1);
+  try {
+    lbfs::write_lattice_file(side, fluid().blocks()[0], size_of(nglobal_), lattice_checksum_,
+                             world);
+  } catch (lbfs::Error &e) {
+    error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+  }
+  // Rank 0 names the side file in the record it wrote (the restart file is closed by now).
+  std::string problem;
+  if (comm->me == 0) {
+    FILE *fp = fopen(head.c_str(), "r+b");
+    if (!fp) {
+      problem = fmt::format("cannot reopen '{}': {}", head, strerror(errno));
+    } else {
+      char name[kNameBytes] = {0};
+      std::memcpy(name, side.c_str(), side.size());
+      if (lattice_name_at_ < 0 || fseek(fp, lattice_name_at_, SEEK_SET) != 0 ||
+          fwrite(name, 1, kNameBytes, fp) != static_cast<std::size_t>(kNameBytes))
+        problem = fmt::format("cannot write the lattice file's name into '{}'", head);
+      if (fclose(fp) != 0 && problem.empty())
+        problem = fmt::format("cannot close '{}': {}", head, strerror(errno));
+    }
+  }
+  int len = static_cast<int>(problem.size());
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  if (len) {
+    problem.resize(len);
+    MPI_Bcast(&problem[0], len, MPI_CHAR, 0, world);
+    error->all(FLERR, "Fix lb/freesurface: {}", problem);
+  }
+  lattice_name_at_ = -1;
+}
+
+void FixLBFSFreeSurface::restart(char *buf)
+{
+  const double *d = reinterpret_cast<const double *>(buf);
+  if (d[0] != kRestartMagic)
+    error->all(FLERR, "Fix lb/freesurface: the restart record is not an lb/freesurface state");
+  if (d[1] == 2.0)
+    error->all(FLERR, "Fix lb/freesurface: the restart file was written by an earlier LBFS "
+                      "(record version 2, the lattice inside the LAMMPS restart file); this "
+                      "version reads only version 3 (lattice in a side file): continue the run "
+                      "with the LBFS that wrote it");
+  if (d[1] != kRestartVersion)
+    error->all(FLERR, "Fix lb/freesurface: restart record of version {}, expected {}", d[1],
+               kRestartVersion);
+  if (static_cast<int>(d[9]) != kHeader)
+    error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}", d[9],
+               kHeader);
+  const int n[3] = {static_cast<int>(d[2]), static_cast<int>(d[3]), static_cast<int>(d[4])};
+  if (static_cast<long long>(n[0]) * n[1] * n[2] == 0) return; // written before the first run
+  if (static_cast<int>(d[5]) != lbfs::kCellValues)
+    error->all(FLERR, "Fix lb/freesurface: restart record has {} values per cell, expected {}",
+               d[5], lbfs::kCellValues);
+  const char *name = buf + kHeader * sizeof(double);
+  lattice_file_.assign(name, strnlen(name, kNameBytes));
+  if (lattice_file_.empty())
+    error->all(FLERR, "Fix lb/freesurface: the restart record names no lattice file (was "
+                      "write_restart interrupted?)");
+  std::uint64_t sum;
+  std::memcpy(&sum, &d[10], sizeof sum);
+  // Fail at the fix command already if the side file is missing or belongs elsewhere.
+  try {
+    lbfs::check_lattice_file(lattice_file_, size_of(n), sum, world);
+  } catch (lbfs::Error &e) {
+    error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+  }
+  restart_state_.assign(d, d + kHeader);
+}
+
+void FixLBFSFreeSurface::restore_state()
+{
+  const double *d = restart_state_.data();
+  for (int a = 0; a < 3; ++a)
+    if (static_cast<int>(d[2 + a]) != nglobal_[a])
+      error->all(FLERR,
+                 "Fix lb/freesurface: the restart file holds a {} x {} x {} lattice, "
+                 "this box and dx give {} x {} x {}",
+                 d[2], d[3], d[4], nglobal_[0], nglobal_[1], nglobal_[2]);
+  if (std::fabs(d[8] - tau_) > 1e-12 * tau_ && comm->me == 0)
+    error->warning(FLERR, "Fix lb/freesurface: tau changed from {} (restart file) to {}", d[8],
+                   tau_);
+  std::uint64_t sum;
+  std::memcpy(&sum, &d[10], sizeof sum);
+  lbfs::Fluid &fl = fluid();
+  try {
+    lbfs::read_lattice_file(lattice_file_, fl.blocks()[0], size_of(nglobal_), sum, world);
+  } catch (lbfs::Error &e) {
+    error->all(FLERR, "Fix lb/freesurface: {}", e.what());
+  }
+  fl.pool_ref() = comm->me == 0 ? d[6] : 0.0; // the pool is a sum over ranks
+  lb_steps_ = static_cast<long long>(d[7]);
+  for (int k = 0; k < kNumOutputs; ++k) outputs_[k] = d[12 + k];
+  for (lbfs::Field f : {lbfs::Field::kFlags, lbfs::Field::kPdf, lbfs::Field::kFill,
+                        lbfs::Field::kMass, lbfs::Field::kMacro, lbfs::Field::kExcess})
+    fl.halo().exchange(f);
+  restart_state_.clear();
+  restart_state_.shrink_to_fit();
+}
