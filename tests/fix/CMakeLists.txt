@@ -45,6 +45,25 @@ if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
                        fix_lb_restart_across_rank_counts PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
 endif()
 
+# The lattice side file of the restart (MPI-IO, no LAMMPS): written on N ranks, read on N in
+# another split and on 1; a 2.15e9-cell lattice in a sparse file.
+if(TARGET lbm_core AND LBFS_MPIRUN)
+  add_executable(test_lbfs_fluid_restart test_lbfs_fluid_restart.cpp
+                                         "${CMAKE_SOURCE_DIR}/plugin/lbfs_fluid_restart.cpp")
+  target_include_directories(test_lbfs_fluid_restart PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
+  target_link_libraries(test_lbfs_fluid_restart PRIVATE lbm_core lbfs_gtest_mpi_main
+                                                        lbfs_warnings)
+  target_compile_definitions(test_lbfs_fluid_restart PRIVATE OMPI_SKIP_MPICXX)
+  foreach(np 2 3)
+    add_test(NAME fix_lb_restart_lattice_file_np${np}
+             COMMAND ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np ${np}
+                     $<TARGET_FILE:test_lbfs_fluid_restart>
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(fix_lb_restart_lattice_file_np${np} PROPERTIES LABELS "fix;mpi"
+                         TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+endif()
+
 # Illegal input stops the run with a message naming the keyword and what is allowed.
 set(good "dx 0.2 tau 0.8 density 1.0 gravity 0 0 -20 fill_height 2.5")
 function(lbfs_fix_error name regex args)
