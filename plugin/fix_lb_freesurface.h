@@ -14,9 +14,9 @@ FixStyle(lb/freesurface,FixLBFSFreeSurface);
 
 #include "fix.h"
 
+#include <cstdint>
 #include <memory>
 #include <string>
-#include <cstdint>
 #include <vector>
 
 namespace lbfs {
@@ -101,8 +101,8 @@ class FixLBFSFreeSurface : public Fix {
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)
   int nmax_ = 0;
-  std::vector<double> restart_state_; // the record read by restart(), until restore_state()
-  std::string lattice_file_;          // its side file
+  std::vector<double> restart_state_;  // the record read by restart(), until restore_state()
+  std::string lattice_file_;           // its side file
   std::uint64_t lattice_checksum_ = 0; // of the state write_restart() recorded
   long lattice_name_at_ = -1;          // rank 0: where the side file's name goes in the record
 
@@ -111,6 +111,7 @@ class FixLBFSFreeSurface : public Fix {
   void build_lattice();
   void restore_state();
   lbfs::Fluid &fluid(); // for the restart unit (Impl is private to fix_lb_freesurface.cpp)
+  void report_lattice_io(const char *what, const std::string &file, double seconds);
   void advance_fluid();
   void gather_bodies();
   int count_outside_liquid();

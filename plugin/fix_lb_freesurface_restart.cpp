@@ -57,6 +57,18 @@ std::string header_file(const std::string &file)
 
 } // namespace
 
+// One log line per side file: what, how big, how fast (the slowest rank's time).
+void FixLBFSFreeSurface::report_lattice_io(const char *what, const std::string &file,
+                                           double seconds)
+{
+  double t = 0.0;
+  MPI_Allreduce(&seconds, &t, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0) return;
+  const double mb = lbfs::lattice_file_bytes(size_of(nglobal_)) / 1e6;
+  utils::logmesg(lmp, "Fix lb/freesurface: {} the lattice {} ({:.1f} MB) in {:.3f} s\n", what, file,
+                 mb, t);
+}
+
 void FixLBFSFreeSurface::write_restart(FILE *fp)
 {
   double hdr[kHeader] = {kRestartMagic, kRestartVersion};
@@ -92,12 +104,14 @@ void FixLBFSFreeSurface::write_restart_file(const char *file)
   if (side.size() >= static_cast<std::size_t>(kNameBytes))
     error->all(FLERR, "Fix lb/freesurface: restart file name '{}' is longer than {} characters",
                side, kNameBytes - 1);
+  const double t0 = MPI_Wtime();
   try {
     lbfs::write_lattice_file(side, fluid().blocks()[0], size_of(nglobal_), lattice_checksum_,
                              world);
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
+  report_lattice_io("wrote", side, MPI_Wtime() - t0);
   // Rank 0 names the side file in the record it wrote (the restart file is closed by now).
   std::string problem;
   if (comm->me == 0) {
@@ -176,11 +190,13 @@ void FixLBFSFreeSurface::restore_state()
   std::uint64_t sum;
   std::memcpy(&sum, &d[10], sizeof sum);
   lbfs::Fluid &fl = fluid();
+  const double t0 = MPI_Wtime();
   try {
     lbfs::read_lattice_file(lattice_file_, fl.blocks()[0], size_of(nglobal_), sum, world);
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
+  report_lattice_io("read", lattice_file_, MPI_Wtime() - t0);
   fl.pool_ref() = comm->me == 0 ? d[6] : 0.0; // the pool is a sum over ranks
   lb_steps_ = static_cast<long long>(d[7]);
   for (int k = 0; k < kNumOutputs; ++k) outputs_[k] = d[12 + k];

@@ -145,10 +145,10 @@ std::uint64_t lattice_checksum(const Block &b, Int3 size, MPI_Comm comm)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {
         cell_values(b, b.index(x, y, z), v);
-        const std::uint64_t g = static_cast<std::uint64_t>(o.x + x) +
-                                static_cast<std::uint64_t>(size.x) *
-                                    (static_cast<std::uint64_t>(o.y + y) +
-                                     static_cast<std::uint64_t>(size.y) * (o.z + z));
+        const std::uint64_t g =
+            static_cast<std::uint64_t>(o.x + x) +
+            static_cast<std::uint64_t>(size.x) * (static_cast<std::uint64_t>(o.y + y) +
+                                                  static_cast<std::uint64_t>(size.y) * (o.z + z));
         std::uint64_t h = mix(g);
         for (double d : v) {
           std::uint64_t bits;
@@ -162,8 +162,8 @@ std::uint64_t lattice_checksum(const Block &b, Int3 size, MPI_Comm comm)
   return total;
 }
 
-void write_lattice_file(const std::string &path, const Block &b, Int3 size,
-                        std::uint64_t checksum, MPI_Comm comm)
+void write_lattice_file(const std::string &path, const Block &b, Int3 size, std::uint64_t checksum,
+                        MPI_Comm comm)
 {
   const Int3 e = b.extent();
   File f(path, MPI_MODE_WRONLY | MPI_MODE_CREATE, comm);
@@ -185,8 +185,7 @@ void write_lattice_file(const std::string &path, const Block &b, Int3 size,
   agree(rc, "writing the header", path, comm);
 
   CellTypes t(b, size);
-  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native",
-                          MPI_INFO_NULL),
+  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native", MPI_INFO_NULL),
         "setting the view", path, comm);
   int planes = 1, nslab = 0;
   slabs(b, comm, planes, nslab);
@@ -204,8 +203,7 @@ void write_lattice_file(const std::string &path, const Block &b, Int3 size,
   }
 }
 
-void check_lattice_file(const std::string &path, Int3 size, std::uint64_t checksum,
-                        MPI_Comm comm)
+void check_lattice_file(const std::string &path, Int3 size, std::uint64_t checksum, MPI_Comm comm)
 {
   File f(path, MPI_MODE_RDONLY, comm);
   // Rank 0 reads the header and the length; every rank then judges the same values.
@@ -248,8 +246,7 @@ void read_lattice_file(const std::string &path, Block &b, Int3 size, std::uint64
   const Int3 e = b.extent();
   File f(path, MPI_MODE_RDONLY, comm);
   CellTypes t(b, size);
-  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native",
-                          MPI_INFO_NULL),
+  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native", MPI_INFO_NULL),
         "setting the view", path, comm);
   int planes = 1, nslab = 0;
   slabs(b, comm, planes, nslab);

@@ -42,13 +42,12 @@ std::int64_t lattice_file_bytes(Int3 size);
 std::uint64_t lattice_checksum(const Block &b, Int3 size, MPI_Comm comm);
 
 // Collective: writes this rank's interior cells of b into `path` (created or truncated).
-void write_lattice_file(const std::string &path, const Block &b, Int3 size,
-                        std::uint64_t checksum, MPI_Comm comm);
+void write_lattice_file(const std::string &path, const Block &b, Int3 size, std::uint64_t checksum,
+                        MPI_Comm comm);
 
 // Collective: opens `path` and checks its header and length against the expected lattice
 // size and checksum; throws naming the file and the mismatch.
-void check_lattice_file(const std::string &path, Int3 size, std::uint64_t checksum,
-                        MPI_Comm comm);
+void check_lattice_file(const std::string &path, Int3 size, std::uint64_t checksum, MPI_Comm comm);
 
 // Collective: check_lattice_file(), then reads this rank's interior cells into b and verifies
 // the checksum of what was read. Ghost layers are not touched (exchange them afterwards).

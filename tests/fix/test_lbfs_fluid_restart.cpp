@@ -88,8 +88,8 @@ long long wrong_cells(const lbfs::Block &b, lbfs::Int3 n)
       for (int x = 0; x < e.x; ++x) {
         const std::size_t c = b.index(x, y, z);
         const long long g = gindex(n, o.x + x, o.y + y, o.z + z);
-        bool ok = b.flags[c] == value(g, 19) && b.fill[c] == value(g, 20) &&
-                  b.mass[c] == value(g, 21);
+        bool ok =
+            b.flags[c] == value(g, 19) && b.fill[c] == value(g, 20) && b.mass[c] == value(g, 21);
         for (int i = 0; i < 19; ++i) ok = ok && b.f(i, c) == value(g, i);
         for (int q = 0; q < 4; ++q)
           ok = ok && b.macro[q * nc + c] == value(g, 22 + q) &&
@@ -213,8 +213,9 @@ TEST(LatticeRestartFile, MissingOrMismatchedFileIsAnErrorNamingIt)
       << message({6, 5, 5}, sum, path);
   EXPECT_NE(message(n, sum + 1, path).find("'" + path + "' belongs to another restart record"),
             std::string::npos);
-  EXPECT_NE(message(n, sum, "nowhere.lbfs").find("opening of the lattice restart file "
-                                                  "'nowhere.lbfs' failed"),
+  EXPECT_NE(message(n, sum, "nowhere.lbfs")
+                .find("opening of the lattice restart file "
+                      "'nowhere.lbfs' failed"),
             std::string::npos)
       << message(n, sum, "nowhere.lbfs");
   MPI_Barrier(MPI_COMM_WORLD);
