@@ -7,7 +7,8 @@ and continues it on Q ranks to step 200. The lattice at the end must match the r
 within TOL: the restart itself is exact (global cell order), the runs on several ranks differ
 from the serial one by the round-off of the MPI reductions of the impactor's load (the same
 tolerance as the serial-vs-MPI test). Then a side file that is missing, belongs to another
-record or is truncated must stop the reading run with a message naming the file.
+record or is truncated must stop the reading run with a message naming the file, and a record
+of the earlier format (version 2) is refused.
 usage: run_restart_ranks.py LMP PLUGIN INPUT [TOL]
 """
 import os, re, shutil, struct, subprocess, sys
@@ -51,7 +52,7 @@ def chain(np_write, np_read):
 run(1, "full", "rr_full", nsteps=200)
 _, ref = lattice("rr_full_end.restart")
 ok = True
-for w, r in [(1, 2), (2, 1), (2, 4), (4, 2)]:
+for w, r in [(1, 2), (2, 1), (2, 4), (4, 1), (4, 2)]:
     name = chain(w, r)
     _, rec = lattice(name + "_end.restart")
     d = max(abs(a - b) for a, b in zip(ref, rec))
@@ -69,6 +70,18 @@ cases = [("truncated", lambda: os.truncate(side, os.path.getsize(side) // 2),
           r"'%s' belongs to another restart record" % re.escape(side)),
          ("missing", lambda: os.remove(side),
           r"opening of the lattice restart file '%s' failed" % re.escape(side))]
+# A record of the earlier format (version 2: the lattice inside it) is refused.
+b = bytearray(open("rr_w2_r1_half.restart", "rb").read())
+i = b.find(struct.pack("<d", 20211205.0))
+struct.pack_into("<d", b, i + 8, 2.0)
+open("rr_v2_half.restart", "wb").write(b)
+out = run(1, "read", "rr_v2", fail=True)
+if not re.search(r"written by an earlier LBFS \(record version 2", out):
+    ok = False
+    print(f"version 2 record: FAIL, not refused with a message:\n{out}")
+else:
+    print("version 2 record: refused with a message")
+
 for what, spoil, regex in cases:
     spoil()
     out = run(2, "read", "rr_w1_r2", fail=True)
