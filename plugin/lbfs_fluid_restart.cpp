@@ -122,6 +122,46 @@ void slabs(const Block &b, MPI_Comm comm, int &planes, int &count)
   MPI_Allreduce(&mine, &count, 1, MPI_INT, MPI_MAX, comm);
 }
 
+// Moves this rank's sub-box of b through a view of the open file, in slabs of whole z-planes
+// (the same number of collective calls on every rank). Writing, cell(c, v) packs cell c into
+// v before a slab goes out; reading, it unpacks v into cell c after a slab came in. The view
+// advances this rank's file pointer through its sub-box in the same order.
+template <class Cell>
+void move_cells(MPI_File fh, const Block &b, Int3 size, bool writing, const std::string &path,
+                MPI_Comm comm, Cell cell)
+{
+  const Int3 e = b.extent();
+  CellTypes t(b, size);
+  agree(MPI_File_set_view(fh, sizeof(LatticeFileHeader), t.cell, t.box, "native", MPI_INFO_NULL),
+        "setting the view", path, comm);
+  int planes = 1, nslab = 0;
+  slabs(b, comm, planes, nslab);
+  std::vector<double> buf(static_cast<std::size_t>(e.x) * e.y * planes * kCellValues);
+  for (int s = 0; s < nslab; ++s) {
+    const int z0 = std::min(e.z, s * planes), z1 = std::min(e.z, z0 + planes);
+    const int n = (z1 - z0) * e.x * e.y;
+    auto each = [&] {
+      std::size_t k = 0;
+      for (int z = z0; z < z1; ++z)
+        for (int y = 0; y < e.y; ++y)
+          for (int x = 0; x < e.x; ++x, k += kCellValues) cell(b.index(x, y, z), &buf[k]);
+    };
+    int rc;
+    if (writing) {
+      each();
+      rc = MPI_File_write_all(fh, buf.data(), n, t.cell, MPI_STATUS_IGNORE);
+    } else {
+      MPI_Status st;
+      rc = MPI_File_read_all(fh, buf.data(), n, t.cell, &st);
+      int got = 0;
+      if (rc == MPI_SUCCESS) MPI_Get_count(&st, t.cell, &got);
+      if (rc == MPI_SUCCESS && got != n) rc = MPI_ERR_TRUNCATE; // a short read
+    }
+    agree(rc, writing ? "writing" : "reading", path, comm);
+    if (!writing) each();
+  }
+}
+
 std::string dims(const std::int64_t n[3])
 {
   return std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " + std::to_string(n[2]);
@@ -165,7 +205,6 @@ std::uint64_t lattice_checksum(const Block &b, Int3 size, MPI_Comm comm)
 void write_lattice_file(const std::string &path, const Block &b, Int3 size, std::uint64_t checksum,
                         MPI_Comm comm)
 {
-  const Int3 e = b.extent();
   File f(path, MPI_MODE_WRONLY | MPI_MODE_CREATE, comm);
   // An older, longer file of the same name must not leave a tail.
   agree(MPI_File_set_size(f.fh, lattice_file_bytes(size)), "sizing", path, comm);
@@ -184,23 +223,8 @@ void write_lattice_file(const std::string &path, const Block &b, Int3 size, std:
   }
   agree(rc, "writing the header", path, comm);
 
-  CellTypes t(b, size);
-  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native", MPI_INFO_NULL),
-        "setting the view", path, comm);
-  int planes = 1, nslab = 0;
-  slabs(b, comm, planes, nslab);
-  std::vector<double> buf(static_cast<std::size_t>(e.x) * e.y * planes * kCellValues);
-  for (int s = 0; s < nslab; ++s) {
-    const int z0 = std::min(e.z, s * planes), z1 = std::min(e.z, z0 + planes);
-    std::size_t k = 0;
-    for (int z = z0; z < z1; ++z)
-      for (int y = 0; y < e.y; ++y)
-        for (int x = 0; x < e.x; ++x, k += kCellValues) cell_values(b, b.index(x, y, z), &buf[k]);
-    // The view advances this rank's file pointer through its sub-box in the same order.
-    const int n = (z1 - z0) * e.x * e.y;
-    agree(MPI_File_write_all(f.fh, buf.data(), n, t.cell, MPI_STATUS_IGNORE), "writing", path,
-          comm);
-  }
+  move_cells(f.fh, b, size, true, path, comm,
+             [&](std::size_t c, double *v) { cell_values(b, c, v); });
 }
 
 void check_lattice_file(const std::string &path, Int3 size, std::uint64_t checksum, MPI_Comm comm)
@@ -243,29 +267,9 @@ void read_lattice_file(const std::string &path, Block &b, Int3 size, std::uint64
                        MPI_Comm comm)
 {
   check_lattice_file(path, size, checksum, comm);
-  const Int3 e = b.extent();
   File f(path, MPI_MODE_RDONLY, comm);
-  CellTypes t(b, size);
-  agree(MPI_File_set_view(f.fh, sizeof(LatticeFileHeader), t.cell, t.box, "native", MPI_INFO_NULL),
-        "setting the view", path, comm);
-  int planes = 1, nslab = 0;
-  slabs(b, comm, planes, nslab);
-  std::vector<double> buf(static_cast<std::size_t>(e.x) * e.y * planes * kCellValues);
-  for (int s = 0; s < nslab; ++s) {
-    const int z0 = std::min(e.z, s * planes), z1 = std::min(e.z, z0 + planes);
-    const int n = (z1 - z0) * e.x * e.y;
-    MPI_Status st;
-    int rc = MPI_File_read_all(f.fh, buf.data(), n, t.cell, &st);
-    int got = 0;
-    if (rc == MPI_SUCCESS) MPI_Get_count(&st, t.cell, &got);
-    if (rc == MPI_SUCCESS && got != n) rc = MPI_ERR_TRUNCATE; // a short read
-    agree(rc, "reading", path, comm);
-    std::size_t k = 0;
-    for (int z = z0; z < z1; ++z)
-      for (int y = 0; y < e.y; ++y)
-        for (int x = 0; x < e.x; ++x, k += kCellValues)
-          set_cell_values(b, b.index(x, y, z), &buf[k]);
-  }
+  move_cells(f.fh, b, size, false, path, comm,
+             [&](std::size_t c, const double *v) { set_cell_values(b, c, v); });
   if (lattice_checksum(b, size, comm) != checksum)
     throw Error("the lattice restart file '" + path +
                 "' is corrupt: the cells read do not match its checksum");
