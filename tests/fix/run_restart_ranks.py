@@ -6,7 +6,7 @@ on P ranks (the lattice goes to the side file <restart>.lbfs, MPI-IO, each rank 
 and continues it on Q ranks to step 200. The lattice at the end must match the reference
 within TOL: the restart itself is exact (global cell order), the runs on several ranks differ
 from the serial one by the round-off of the MPI reductions of the impactor's load (the same
-tolerance as the serial-vs-MPI test). Then a side file that is missing, belongs to another
+tolerance as the serial-vs-MPI test); one chain uses LAMMPS's multi-file restart files. Then a side file that is missing, belongs to another
 record or is truncated must stop the reading run with a message naming the file, and a record
 of the earlier format (version 2) is refused.
 usage: run_restart_ranks.py LMP PLUGIN INPUT [TOL]
@@ -42,23 +42,25 @@ def lattice(path):
     return name, struct.unpack_from(f"<{nx * ny * nz * nval}d", side, hbytes)
 
 
-def chain(np_write, np_read):
-    name = f"rr_w{np_write}_r{np_read}"
+def chain(np_write, np_read, prefix="rr"):
+    name = f"{prefix}_w{np_write}_r{np_read}"
     run(np_write, "write", name)
     run(np_read, "read", name)
-    return name
+    return name.replace("%", "base")  # LAMMPS's header file of multi-file restarts
 
 
 run(1, "full", "rr_full", nsteps=200)
 _, ref = lattice("rr_full_end.restart")
 ok = True
-for w, r in [(1, 2), (2, 1), (2, 4), (4, 1), (4, 2)]:
-    name = chain(w, r)
+# The last one as LAMMPS multi-file restart files (a '%' in the name; FILE.base.lbfs).
+for w, r, prefix in [(1, 2, "rr"), (2, 1, "rr"), (2, 4, "rr"), (4, 1, "rr"), (4, 2, "rr"),
+                     (2, 4, "rr_multi%")]:
+    name = chain(w, r, prefix)
     _, rec = lattice(name + "_end.restart")
     d = max(abs(a - b) for a, b in zip(ref, rec))
     bad = d > TOL or len(rec) != len(ref)
     ok = ok and not bad
-    print(f"written on {w} ranks, continued on {r}: lattice max|diff| vs uninterrupted serial "
+    print(f"{name}: written on {w} ranks, continued on {r}: lattice max|diff| vs uninterrupted serial "
           f"{d:.3e} (tol {TOL}, {len(rec)} values) {'FAIL' if bad else 'ok'}")
 
 # A broken side file stops the run at the fix command, naming the file.
