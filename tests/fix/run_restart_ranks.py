@@ -6,9 +6,9 @@ on P ranks (the lattice goes to the side file <restart>.lbfs, MPI-IO, each rank 
 and continues it on Q ranks to step 200. The lattice at the end must match the reference
 within TOL: the restart itself is exact (global cell order), the runs on several ranks differ
 from the serial one by the round-off of the MPI reductions of the impactor's load (the same
-tolerance as the serial-vs-MPI test); one chain uses LAMMPS's multi-file restart files. Then a side file that is missing, belongs to another
-record or is truncated must stop the reading run with a message naming the file, and a record
-of the earlier format (version 2) is refused.
+tolerance as the serial-vs-MPI test); one chain uses LAMMPS's multi-file restart files. Then
+a side file that is missing, belongs to another record or is truncated must stop the reading
+run with a message naming the file, and a record of the earlier format (version 2) is refused.
 usage: run_restart_ranks.py LMP PLUGIN INPUT [TOL]
 """
 import os, re, shutil, struct, subprocess, sys
