@@ -42,7 +42,7 @@ for L in sizes:
         wr, (mb, tw) = run(P, "write", L, name)
         rd, (_, tr) = run(P, "read", L, name)
         per = ", ".join(f"{b:.0f} +{w - b:.0f} +{r - b:.0f}" for b, w, r in zip(base, wr, rd))
-        print(f"{L ** 3:>10} {P:>2} {mb:>8.1f} {tw:>8.3f} {tr:>7.3f} {mb / tw:>5.0f}/{mb / tr:<5.0f}"
-              f"  {per}", flush=True)
+        rate = f"{mb / tw:>5.0f}/{mb / tr:<5.0f}"
+        print(f"{L ** 3:>10} {P:>2} {mb:>8.1f} {tw:>8.3f} {tr:>7.3f} {rate}  {per}", flush=True)
         for ext in (".restart", ".restart.lbfs"):
             os.remove(os.path.join(work, name + ext))

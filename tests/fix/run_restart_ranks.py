@@ -60,8 +60,8 @@ for w, r, prefix in [(1, 2, "rr"), (2, 1, "rr"), (2, 4, "rr"), (4, 1, "rr"), (4,
     d = max(abs(a - b) for a, b in zip(ref, rec))
     bad = d > TOL or len(rec) != len(ref)
     ok = ok and not bad
-    print(f"{name}: written on {w} ranks, continued on {r}: lattice max|diff| vs uninterrupted serial "
-          f"{d:.3e} (tol {TOL}, {len(rec)} values) {'FAIL' if bad else 'ok'}")
+    print(f"{name}: written on {w} ranks, continued on {r}: lattice max|diff| vs uninterrupted "
+          f"serial {d:.3e} (tol {TOL}, {len(rec)} values) {'FAIL' if bad else 'ok'}")
 
 # A broken side file stops the run at the fix command, naming the file.
 side, _ = lattice("rr_w1_r2_half.restart")
