@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -141,6 +142,20 @@ long long round_trip(const std::string &path, lbfs::Int3 n, lbfs::Int3 lo, lbfs:
   return all;
 }
 
+// Whether the file system of the working directory keeps holes (a 64 MB probe).
+bool holes_are_free(const std::string &path)
+{
+  const char *probe = path.c_str();
+  FILE *f = std::fopen(probe, "wb");
+  if (!f) return false;
+  const bool sized = ftruncate(fileno(f), 64LL << 20) == 0;
+  std::fclose(f);
+  struct stat st {};
+  const bool sparse = sized && stat(probe, &st) == 0 && st.st_blocks * 512LL < (1LL << 20);
+  std::remove(probe);
+  return sparse;
+}
+
 std::string name(const char *what)
 {
   return std::string("lfr_np") + std::to_string(world_size()) + "_" + what + ".lbfs";
@@ -171,6 +186,10 @@ TEST(LatticeRestartFile, BeyondTwoGigabytesAndTwoToThe31Cells)
   const lbfs::Int3 n{16, 16, 8400000};
   const long long cells = 16LL * 16 * n.z;
   ASSERT_GT(cells, 2147483648LL);
+  int sparse = world_rank() == 0 ? holes_are_free(name("probe")) : 0;
+  MPI_Bcast(&sparse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!sparse)
+    GTEST_SKIP() << "this file system does not keep holes: a 516 GB file would be written";
   const int planes = 8 * world_size();
   const std::string path = name("huge");
   EXPECT_EQ(round_trip(path, n, {0, 0, n.z - planes}, {n.x, n.y, planes}), 0);
