@@ -14,9 +14,14 @@ FixStyle(lb/freesurface,FixLBFSFreeSurface);
 
 #include "fix.h"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace lbfs {
+class Fluid;
+}
 
 namespace LAMMPS_NS {
 
@@ -32,7 +37,9 @@ class FixLBFSFreeSurface : public Fix {
   double compute_vector(int) override;
   void *extract(const char *, int &) override;
 
+  // restart: fix_lb_freesurface_restart.cpp (the lattice in a side file, MPI-IO)
   void write_restart(FILE *) override;
+  void write_restart_file(const char *) override;
   void restart(char *) override;
 
   void grow_arrays(int) override;
@@ -104,12 +111,17 @@ class FixLBFSFreeSurface : public Fix {
   bool vprev_valid_ = false;  // vprev_ holds the velocities of a previous step
   int reverse_width_ = 6;     // values per atom in the reverse communication
   int nmax_ = 0;
-  std::vector<double> restart_state_;
+  std::vector<double> restart_state_;  // the record read by restart(), until restore_state()
+  std::string lattice_file_;           // its side file
+  std::uint64_t lattice_checksum_ = 0; // of the state write_restart() recorded
+  long lattice_name_at_ = -1;          // rank 0: where the side file's name goes in the record
 
   void parse_walls(int narg, char **arg, int &iarg);
   void map_lattice(int offset[3], int extent[3]);
   void build_lattice();
   void restore_state();
+  lbfs::Fluid &fluid(); // for the restart unit (Impl is private to fix_lb_freesurface.cpp)
+  void report_lattice_io(const char *what, const std::string &file, double seconds);
   void advance_fluid();
   void gather_bodies();
   void add_grain_buoyancy(double total[3]);
