@@ -5,6 +5,7 @@ add_library(lbm_core STATIC
   kernels.cpp
   fluid.cpp
   stepper_common.cpp
+  coupling.cpp
   liquid_stepper.cpp
   free_surface_stepper.cpp
   vtk_writer.cpp

@@ -120,12 +120,21 @@ void FreeSurfaceOptions::validate() const
                 "' (known: even, normal-weighted)");
 }
 
-FreeSurfaceStepper::FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options, StepHooks hooks)
-    : fluid_(fluid), opt_(std::move(options)), hooks_(std::move(hooks))
+FreeSurfaceStepper::FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options, Couplings couplings)
+    : fluid_(fluid), opt_(std::move(options)), couplings_(std::move(couplings))
 {
   opt_.validate();
   normal_weighted_ = opt_.excess_model == "normal-weighted";
   mass0_ = fluid_.total_mass();
+  build_sweeps();
+}
+
+FreeSurfaceStepper::FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options, StepHooks hooks)
+    : FreeSurfaceStepper(fluid, std::move(options), Couplings{})
+{
+  hooks_ = std::make_unique<HookCoupling>(std::move(hooks));
+  if (!hooks_->empty()) couplings_.push_back(hooks_.get());
+  build_sweeps();
 }
 
 // Stage 2. Reads mass, macro rho (own cell) and the neighbourhood bits; writes kToLiquid/kToGas.
@@ -329,58 +338,89 @@ void FreeSurfaceStepper::finish_fill(Block &b, double share, const unsigned char
   });
 }
 
+// The time step, top to bottom. Couplings first (moving solids re-voxelised, node forces
+// written), then the fused stream-collide sweep, the couplings' after-stream sweeps, and the
+// free-surface stages 2-7 with the exchange each one needs.
+void FreeSurfaceStepper::build_sweeps()
+{
+  sweeps_.clear();
+  std::vector<Block> &blocks = fluid_.blocks();
+  for (Coupling *c : couplings_)
+    sweeps_.push_back({std::string(c->name()) + ": before stream", c->reads(), c->writes(),
+                       [this, c] { c->before_stream(fluid_); }, {}});
+  // 1. Stream-collide with mass exchange and gas reconstruction (kernels.h); the step's mass
+  //    invariant and wall forces come from this sweep.
+  sweeps_.push_back({"stream-collide", "pdf+ghosts, flags+ghosts, fill+ghosts",
+                     "next pdf grid (swapped in), mass, macro of interface cells",
+                     [this] { stream_collide_sweep(); }, {}});
+  for (Coupling *c : couplings_)
+    if (c->has_after_stream())
+      sweeps_.push_back({std::string(c->name()) + ": after stream", c->reads(), c->writes(),
+                         [this, c] { c->after_stream(fluid_); }, {}});
+  auto act = [this](std::size_t bi) { return active_[bi].data(); };
+  // 2. Hysteresis and forced conversions (rows near the interface only).
+  sweeps_.push_back({"mark conversions", "fill, mass, macro, flags", "flags (to liquid/gas)",
+                     [this, &blocks, act] {
+                       active_.resize(blocks.size());
+                       for (std::size_t bi = 0; bi < blocks.size(); ++bi) active_rows(blocks[bi], active_[bi]);
+                       for (std::size_t bi = 0; bi < blocks.size(); ++bi) mark_conversions(blocks[bi], act(bi));
+                     },
+                     {Field::kFlags, Field::kMacro}});
+  // 3. Filling wins over emptying; gas next to filling cells is marked new.
+  sweeps_.push_back({"resolve conflicts", "flags+ghosts", "flags",
+                     [this, &blocks] {
+                       for (Block &b : blocks) resolve_conflicts(b);
+                     },
+                     {Field::kFlags}});
+  // 4. Close the layer: liquid next to emptying cells, refill new cells.
+  sweeps_.push_back({"close layer", "flags+ghosts, pdf, macro+ghosts", "flags, pdf of new cells",
+                     [this, &blocks] {
+                       for (Block &b : blocks) close_layer(b);
+                     },
+                     {Field::kFlags}});
+  // 5. Excess mass of converting cells, per unit weight (or to the pool).
+  sweeps_.push_back({"excess mass", "flags+ghosts, mass, macro, fill", "excess, pool",
+                     [this, &blocks, act] {
+                       pooled_ = 0.0;
+                       for (std::size_t bi = 0; bi < blocks.size(); ++bi) pooled_ += compute_excess(blocks[bi], act(bi));
+                       fluid_.add_to_excess_pool(pooled_);
+                     },
+                     {Field::kExcess}});
+  // 6. Receivers gather their shares, then conversions are applied (own cells only).
+  sweeps_.push_back({"gather excess, convert", "excess+ghosts, flags", "mass, flags (types)",
+                     [this, &blocks, act] {
+                       conv_ = 0;
+                       for (std::size_t bi = 0; bi < blocks.size(); ++bi) gather_excess(blocks[bi], act(bi));
+                       for (std::size_t bi = 0; bi < blocks.size(); ++bi) conv_ += apply_conversions(blocks[bi], act(bi));
+                     },
+                     {Field::kFlags}});
+  // 7. Pool spread over all interface cells once there are any; fill levels; neighbourhood bits.
+  sweeps_.push_back({"pool, fill levels, neighbourhood", "flags+ghosts, mass, macro, pool",
+                     "fill, flags (neighbourhood bits), mass", [this] { pool_and_fill_sweep(); },
+                     {Field::kFlags, Field::kFill, Field::kPdf}});
+}
+
 void FreeSurfaceStepper::step()
 {
-  HaloExchange &halo = fluid_.halo();
-  std::vector<Block> &blocks = fluid_.blocks();
+  run_sweeps(sweeps_, fluid_.halo());
+  stats_.step = ++step_;
+}
+
+void FreeSurfaceStepper::stream_collide_sweep()
+{
   const KernelParams kp = make_kernel_params(fluid_.params(), opt_.thurey_exchange);
-
-  // 0. Coupling hook: moving solids re-voxelised, node forces written (see StepHooks).
-  if (hooks_.before_stream) hooks_.before_stream(fluid_);
-
-  // 1. Stream-collide with mass exchange and gas reconstruction (kernels.h). Reads pdf+ghosts,
-  //    flags+ghosts, fill+ghosts; writes the next grid (swapped in), mass, macro of interface
-  //    cells. The step's mass invariant and wall forces come from this sweep.
   stats_ = stream_collide_all(fluid_, kp);
   if (opt_.mass_tolerance > 0.0 && std::abs(stats_.mass - mass0_) > opt_.mass_tolerance * std::abs(mass0_))
     throw Error("lbfs: mass invariant violated at step " + std::to_string(step_ + 1) + ": M = " +
                 std::to_string(stats_.mass) + ", M0 = " + std::to_string(mass0_) + " (relative " +
                 std::to_string((stats_.mass - mass0_) / mass0_) + ", tolerance " +
                 std::to_string(opt_.mass_tolerance) + ")");
-  if (hooks_.after_stream) hooks_.after_stream(fluid_);
+}
 
-  // Rows near the interface: the only ones stages 2-7 touch (active_rows).
-  active_.resize(blocks.size());
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) active_rows(blocks[bi], active_[bi]);
+void FreeSurfaceStepper::pool_and_fill_sweep()
+{
+  std::vector<Block> &blocks = fluid_.blocks();
   auto act = [&](std::size_t bi) { return active_[bi].data(); };
-
-  // 2. Mark conversions (hysteresis + forced). -> exchange flags, macro.
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) mark_conversions(blocks[bi], act(bi));
-  halo.exchange(Field::kFlags);
-  halo.exchange(Field::kMacro);
-
-  // 3. Filling wins over emptying; gas next to filling cells is marked new. -> exchange flags.
-  for (Block &b : blocks) resolve_conflicts(b);
-  halo.exchange(Field::kFlags);
-
-  // 4. Close the layer: liquid next to emptying cells, refill new cells. -> exchange flags.
-  for (Block &b : blocks) close_layer(b);
-  halo.exchange(Field::kFlags);
-
-  // 5. Excess mass of converting cells, per unit weight. -> exchange excess.
-  double pooled = 0.0;
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) pooled += compute_excess(blocks[bi], act(bi));
-  fluid_.add_to_excess_pool(pooled);
-  halo.exchange(Field::kExcess);
-
-  // 6. Receivers gather their shares, then conversions are applied (own cells only).
-  long long conv = 0;
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) gather_excess(blocks[bi], act(bi));
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) conv += apply_conversions(blocks[bi], act(bi));
-
-  // 7. Pool: spread evenly over all interface cells once there are any; then fill levels.
-  //    -> exchange flags (types), then neighbourhood bits -> exchange flags, fill, pdf.
-  halo.exchange(Field::kFlags);
   long long n_if = 0;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
@@ -394,8 +434,8 @@ void FreeSurfaceStepper::step()
   }
   // One collective: interface count, pool and the conversions of stage 6 (counts as doubles,
   // exact below 2^53).
-  double red[3] = {static_cast<double>(n_if), fluid_.excess_pool(), static_cast<double>(conv)};
-  halo.sum(red, 3);
+  double red[3] = {static_cast<double>(n_if), fluid_.excess_pool(), static_cast<double>(conv_)};
+  fluid_.halo().sum(red, 3);
   n_if = static_cast<long long>(red[0]);
   const double pool = red[1];
   double share = 0.0;
@@ -404,12 +444,7 @@ void FreeSurfaceStepper::step()
     fluid_.pool_ref() = 0.0;
   }
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) finish_fill(blocks[bi], share, act(bi));
-  halo.exchange(Field::kFlags);
-  halo.exchange(Field::kFill);
-  halo.exchange(Field::kPdf);
-
   stats_.conversions = static_cast<long long>(red[2]);
-  stats_.step = ++step_;
 }
 
 }    // namespace lbfs

@@ -1,10 +1,12 @@
 #pragma once
 // The free-surface time step (Koerner et al. 2005 mass tracking with Thuerey's refinements).
-// step() lists the stages in order; each stage says what it reads and writes and which halo
-// exchange follows it. See docs/lbm_core.md for the data flow.
+// step() runs one ordered list of named sweeps (build_sweeps(), printed by schedule()): the
+// particle couplings' sweeps, stream-collide, then the free-surface stages; each says what it
+// reads and writes and which halo exchanges follow it. See docs/lbm_core.md for the data flow.
 
 #include "stepper_common.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,14 +28,21 @@ struct FreeSurfaceOptions {
 
 class FreeSurfaceStepper {
  public:
+  // couplings: named particle couplings in the order their sweeps run (not owned).
+  FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options, Couplings couplings);
   FreeSurfaceStepper(Fluid &fluid, FreeSurfaceOptions options = {}, StepHooks hooks = {});
   void step();
+  // The sweeps of step() in order, one line each (name | reads | writes | exchange after).
+  std::string schedule() const { return describe_sweeps(sweeps_); }
   const StepStats &stats() const { return stats_; }
   double initial_mass() const { return mass0_; }
   // Takes the current total mass as the reference of the invariant (after a restart).
   void reset_mass_reference() { mass0_ = fluid_.total_mass(); }
 
  private:
+  void build_sweeps();
+  void stream_collide_sweep();
+  void pool_and_fill_sweep();
   // act: per interior row (y + e.y z) of the block, 1 if stages 2-7 may touch it this step.
   void mark_conversions(Block &b, const unsigned char *act);
   void resolve_conflicts(Block &b);
@@ -45,8 +54,12 @@ class FreeSurfaceStepper {
 
   Fluid &fluid_;
   FreeSurfaceOptions opt_;
-  StepHooks hooks_;
+  std::unique_ptr<HookCoupling> hooks_;    // StepHooks given to the constructor, if any
+  Couplings couplings_;
+  std::vector<Sweep> sweeps_;
   bool normal_weighted_ = true;
+  double pooled_ = 0.0;    // this step: excess mass sent to the pool (stage 5)
+  long long conv_ = 0;     // this step: conversions on this process (stage 6)
   StepStats stats_;
   double mass0_ = 0.0;
   long long step_ = 0;

@@ -47,11 +47,12 @@
 //   immersion()       per-particle node sums from which buoyancy_load() gives -rho0 V_imm g with
 //                     V_imm = V_p (sum w)/(nodes): exactly V_p when immersed, the fill-weighted
 //                     immersed part at the surface (sum over ranks first).
-// Use before_stream as StepHooks::before_stream (after MovingSpheres::before_stream when both
-// are used: it changes cell types) and after_stream as StepHooks::after_stream; loads() are
-// those of the last completed step. Only interior nodes of each block contribute, so the
-// caller sums loads() over processes.
 
+// A named coupling (coupling.h): give it to the stepper after MovingSpheres when both are used
+// (it changes cell types). loads() are those of the last completed step. Only interior nodes of
+// each block contribute, so the caller sums loads() over processes.
+
+#include "coupling.h"
 #include "fluid.h"
 #include "particles_types.h"
 
@@ -83,7 +84,7 @@ struct DirectForcingStats {
                                              // may count on several: OR outside_liquid())
 };
 
-class DirectForcing {
+class DirectForcing : public Coupling {
  public:
   // Enables Block::df_coef / df_moments on the fluid. One DirectForcing per fluid: it owns
   // df_coef (each call clears the nodes of its previous call).
@@ -95,8 +96,12 @@ class DirectForcing {
   // after set_particles() for interior_loads() (set_particles() forgets them: zero loads).
   void set_previous_motion(const SphereState *p, std::size_t n);
   void set_previous_motion(const std::vector<SphereState> &p) { set_previous_motion(p.data(), p.size()); }
-  void before_stream(Fluid &fluid);
-  void after_stream(Fluid &fluid);
+  void before_stream(Fluid &fluid) override;
+  void after_stream(Fluid &fluid) override;
+  bool has_after_stream() const override { return true; }
+  const char *name() const override { return "direct forcing"; }
+  const char *reads() const override { return "particles, flags, fill (before); df_moments (after)"; }
+  const char *writes() const override { return "df_coef (before); loads, interior loads, immersion (after)"; }
 
   // Loads of the last step; throws if before_stream ran without its after_stream.
   const std::vector<SphereLoad> &loads() const;

@@ -1,8 +1,8 @@
 #pragma once
 // Moving rigid spheres by moving bounce-back (Ladd 1994) with mass-conserving re-voxelisation.
 //
-// A coupling stage, not part of the stepper: put before_stream() into StepHooks::before_stream
-// (stepper_common.h). Each call
+// A named coupling of the time step (coupling.h): give it to the stepper, or call
+// before_stream() from a StepHooks::before_stream. Each call
 //   1. re-voxelises every sphere on every block of this process (interior and ghost cells):
 //      nodes r with |r - x| < radius become kMovingSolid with solid_velocity = v + omega x (r - x);
 //   2. moves mass so that the invariant M = sum_liquid rho + sum_interface m + pool is unchanged
@@ -15,6 +15,7 @@
 //      block count, so summing loads() over all processes counts every link exactly once.
 // Sphere i of set_spheres() keeps its identity between calls (index = identity).
 
+#include "coupling.h"
 #include "fluid.h"
 #include "particles_types.h"
 
@@ -39,7 +40,7 @@ struct MovingSphereStats {
   double ladd_mass = 0.0;         // mass the coming stream's Ladd terms add to liquid cells
 };
 
-class MovingSpheres {
+class MovingSpheres : public Coupling {
  public:
   // Enables Block::solid_velocity / solid_force on the fluid.
   explicit MovingSpheres(Fluid &fluid, MovingSphereOptions options = {});
@@ -51,8 +52,15 @@ class MovingSpheres {
   // Initial voxelisation (call once, before the stepper is constructed): covered fluid is
   // discarded without touching the pool, as if the sphere had been there from the start.
   void place(Fluid &fluid);
-  // The coupling stage (StepHooks::before_stream). Collective over processes (halo exchanges).
-  void before_stream(Fluid &fluid);
+  // The coupling sweep, before stream-collide. Collective over processes (halo exchanges).
+  void before_stream(Fluid &fluid) override;
+  const char *name() const override { return "moving bounce-back"; }
+  const char *reads() const override { return "spheres, pdf, flags, fill, mass"; }
+  const char *writes() const override
+  {
+    return "flags (solid cells), solid_velocity, pdf/mass of covered and uncovered cells, pool, "
+           "loads";
+  }
 
   // Load on each sphere from this process's blocks, for the stream that follows the last
   // before_stream() (the caller sums over processes).

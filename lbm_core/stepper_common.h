@@ -2,9 +2,12 @@
 // Pieces shared by the steppers (internal header).
 
 #include "fluid.h"
+#include "coupling.h"
 #include "kernels.h"
 
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace lbfs {
 
@@ -19,17 +22,6 @@ struct StepStats {
   long long conversions = 0;          // interface cells converted in the step (free surface)
 };
 
-// Extension points for coupling code (moving bounce-back spheres, direct forcing):
-//  before_stream: after the previous step's halo exchange, before streaming: re-voxelise
-//    moving solids (set cell types, solid_velocity, cover/uncover with mass from/to the pool via
-//    Fluid::add_to_excess_pool), write node_force. Must leave ghosts consistent (exchange what it
-//    changes: kFlags, kSolidVelocity, kNodeForce, kPdf of uncovered cells).
-//  after_stream: right after stream-collide; Block::solid_force holds this step's
-//    momentum-exchange force per solid node (already reverse-added into owned cells).
-struct StepHooks {
-  std::function<void(Fluid &)> before_stream;
-  std::function<void(Fluid &)> after_stream;
-};
 
 KernelParams make_kernel_params(const FluidParams &p, bool thurey);
 // Stage "stream-collide" of all blocks, then swap grids; returns reduced stats and throws

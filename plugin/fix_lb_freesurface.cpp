@@ -663,7 +663,6 @@ void FixLBFSFreeSurface::build_lattice()
     }
   }
   try {
-    lbfs::StepHooks hooks;
     if (bb_bit_) m.impactor = std::make_unique<lbfs::MovingSpheres>(*m.fluid);
     if (coupled_bit_) m.suspension = std::make_unique<lbfs::DirectForcing>(*m.fluid);
     gather_bodies();
@@ -679,17 +678,16 @@ void FixLBFSFreeSurface::build_lattice()
       m.impactor->set_spheres(m.bb_states);
       m.impactor->place(*m.fluid); // initial voxelisation, before the stepper measures mass
     }
-    Impl *pm = &m;
-    hooks.before_stream = [pm](lbfs::Fluid &f) {
-      if (pm->impactor) pm->impactor->before_stream(f); // first: it changes cell types
-      if (pm->suspension) pm->suspension->before_stream(f);
-    };
-    // Direct forcing acts inside the kernel; its particle loads are summed right after it.
-    hooks.after_stream = [pm](lbfs::Fluid &f) {
-      if (pm->suspension) pm->suspension->after_stream(f);
-    };
-    m.stepper =
-        std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{}, hooks);
+    // The couplings' sweeps run in this order around stream-collide: bounce-back first (it
+    // changes cell types), then direct forcing (applied inside the kernel, loads summed after).
+    lbfs::Couplings couplings;
+    if (m.impactor) couplings.push_back(m.impactor.get());
+    if (m.suspension) couplings.push_back(m.suspension.get());
+    m.stepper = std::make_unique<lbfs::FreeSurfaceStepper>(*m.fluid, lbfs::FreeSurfaceOptions{},
+                                                           couplings);
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix lb/freesurface {}: one LB step, sweep by sweep:\n{}", id,
+                     m.stepper->schedule());
   } catch (lbfs::Error &e) {
     error->all(FLERR, "Fix lb/freesurface: {}", e.what());
   }
