@@ -37,6 +37,12 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/lbfs_style.h" CONTENT "${styl
 file(GLOB LBFS_STYLE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/pair_*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/fix_*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/compute_*.cpp")
 
+# Analysis algorithms without LAMMPS (persistent homology, ...): in the plugin and unit-tested
+# on their own (tests/analysis).
+add_library(lbfs_analysis STATIC persistence_h0.cpp)
+target_include_directories(lbfs_analysis PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(lbfs_analysis PRIVATE lbfs_warnings)
+
 add_library(lbfsplugin MODULE lbfs_plugin.cpp lbfs_registry.cpp lbfs_info.cpp
                               ${LBFS_STYLE_SOURCES})
 set_target_properties(lbfsplugin PROPERTIES PREFIX "" OUTPUT_NAME lbfsplugin)
@@ -53,7 +59,8 @@ set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/pair_granular_suspensio
                             "-fno-math-errno;-ffp-contract=off;$<$<BOOL:${LBFS_NATIVE}>:-march=native>")
 target_include_directories(lbfsplugin PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                               "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(lbfsplugin PRIVATE lbfs_lammps lbfs_warnings OpenMP::OpenMP_CXX)
+target_link_libraries(lbfsplugin PRIVATE lbfs_lammps lbfs_warnings OpenMP::OpenMP_CXX
+                                         lbfs_analysis)
 if(TARGET lbm_core)
   target_link_libraries(lbfsplugin PRIVATE lbm_core)
   # LAMMPS-side helpers that need lbm_core (fix lb/freesurface's halo exchange, ...).
