@@ -212,28 +212,18 @@ void FixLBFSWallSuspension::post_force(int vflag)
   const int nlocal = atom->nlocal;
   const double reach = consts.reach;
 
-  double pos[MAXWALL];
-  for (int w = 0; w < nwall; w++) {
-    const int d = wdim[w];
-    pos[w] = wedge[w] ? (wside[w] < 0 ? domain->boxlo[d] : domain->boxhi[d]) : wcoord[w];
-  }
-
   sus::PairInput in;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     for (int w = 0; w < nwall; w++) {
-      const int d = wdim[w];
-      const double dist = (wside[w] < 0) ? x[i][d] - pos[w] : pos[w] - x[i][d];
+      sus::Vec3 n;
+      const double dist = wall_distance(w, x[i], n);
       const double h = dist - radius[i];
       double *hist = use_history ? &history[i][w * nhist] : nullptr;
       if (h >= reach) {
         sus::reset_history(consts, hist);
         continue;
       }
-      sus::Vec3 n;
-      if (d == 0) n.x = -wside[w];
-      if (d == 1) n.y = -wside[w];
-      if (d == 2) n.z = -wside[w];
       in.a1 = radius[i];
       in.v1 = {v[i][0], v[i][1], v[i][2]};
       in.w1 = {omega[i][0], omega[i][1], omega[i][2]};
@@ -258,6 +248,40 @@ void FixLBFSWallSuspension::post_force(int vflag)
       }
     }
   }
+}
+
+double FixLBFSWallSuspension::wall_distance(int w, const double *xi, sus::Vec3 &n) const
+{
+  const int d = wdim[w];
+  const double pos =
+      wedge[w] ? (wside[w] < 0 ? domain->boxlo[d] : domain->boxhi[d]) : wcoord[w];
+  n = sus::Vec3{};
+  if (d == 0) n.x = -wside[w];
+  if (d == 1) n.y = -wside[w];
+  if (d == 2) n.z = -wside[w];
+  return (wside[w] < 0) ? xi[d] - pos : pos - xi[d];
+}
+
+bool FixLBFSWallSuspension::wall_contact(int i, int w, double &fn) const
+{
+  fn = 0.0;
+  if (!(atom->mask[i] & groupbit)) return false;
+  sus::Vec3 n;
+  const double h = wall_distance(w, atom->x[i], n) - atom->radius[i];
+  if (h >= 0.0) return false;
+  sus::PairInput in;
+  in.a1 = atom->radius[i];
+  in.v1 = {atom->v[i][0], atom->v[i][1], atom->v[i][2]};
+  in.w1 = {atom->omega[i][0], atom->omega[i][1], atom->omega[i][2]};
+  in.meff = atom->rmass[i];
+  // a copy of the spring: the normal force does not depend on it, and nothing may change
+  double hist[sus::PairModel::kHistory] = {};
+  if (use_history)
+    for (int k = 0; k < nhist; k++) hist[k] = history[i][w * nhist + k];
+  const sus::PairOutput o = sus::evaluate_wall(consts, sus::wall_geometry(consts.lubrication, in.a1),
+                                               in, n, h, use_history ? hist : nullptr, dt, false);
+  fn = o.fn_contact;
+  return true;
 }
 
 double FixLBFSWallSuspension::compute_vector(int n)

@@ -38,6 +38,12 @@ class FixLBFSWallSuspension : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
+  // For compute contact/persistence: the walls in use, and whether local atom i (in this fix's
+  // group) touches wall w in its current state, with the normal contact force fn (dashpot
+  // included). Evaluated anew; nothing is stored or updated.
+  int num_walls() const { return nwall; }
+  bool wall_contact(int i, int w, double &fn) const;
+
  protected:
   static constexpr int MAXWALL = 6;
   int nwall;
@@ -54,6 +60,8 @@ class FixLBFSWallSuspension : public Fix {
   double **history;          // [atom][wall * nhist + k]
   double fwall[3 * MAXWALL], fwall_all[3 * MAXWALL];
   int force_flag;
+  // distance of centre xi from wall w and the wall's unit normal towards the atom
+  double wall_distance(int w, const double *xi, lbfs::suspension::Vec3 &n) const;
 };
 
 }    // namespace LAMMPS_NS

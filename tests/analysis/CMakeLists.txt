@@ -18,3 +18,45 @@ if(LBFS_DEBIAN_PYTHON)
                    $<TARGET_FILE:persistence_h0_tool> 240)
   set_tests_properties(analysis_persistence_vs_gudhi PROPERTIES LABELS "analysis")
 endif()
+
+if(LBFS_DEBIAN_PYTHON AND LBFS_MPIRUN)
+  # 64 spheres: against compute pair/local + GUDHI; serial vs -np 2 and -np 4 identical
+  add_test(NAME analysis_contact_persistence_lammps
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_persistence_check.py $<TARGET_FILE:lmp_lbfs>
+                   $<TARGET_FILE:lbfsplugin> ${here} ${CMAKE_SOURCE_DIR}/potentials
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(analysis_contact_persistence_lammps PROPERTIES LABELS "analysis;mpi"
+                       TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
+
+# Illegal input stops the run with a message naming the keyword and what is allowed.
+set(run_check "${CMAKE_SOURCE_DIR}/tests/cmake/run_and_check.cmake")
+function(lbfs_persistence_error name regex args)
+  cmake_parse_arguments(E "" "PAIR;COEFF" "" ${ARGN})
+  set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var plugin $<TARGET_FILE:lbfsplugin>
+          -var args "${args}")
+  if(E_PAIR)
+    list(APPEND cmd -var pair "${E_PAIR}" -var coeff "${E_COEFF}")
+  endif()
+  list(APPEND cmd -in ${here}/in.error)
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  add_test(NAME analysis_persistence_error_${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=fail "-DREGEX=${regex}"
+                   "-DNOT_REGEX=LBFS-TEST: run finished"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/error_${name} -P ${run_check})
+  set_tests_properties(analysis_persistence_error_${name} PROPERTIES LABELS "analysis")
+endfunction()
+set(illegal "Illegal compute contact/persistence command: ")
+lbfs_persistence_error(unknown_keyword
+  "${illegal}unknown keyword colour \\(allowed: norm, density, gravity, amin, impactor, wall\\)"
+  "colour red")
+lbfs_persistence_error(norm_word "${illegal}norm F1 \\(allowed: F0 or a number > 0\\)" "norm F1")
+lbfs_persistence_error(norm_negative "${illegal}norm must be > 0, got -2" "norm -2")
+lbfs_persistence_error(density_not_number "${illegal}density expects a number, got 'water'"
+  "density water")
+lbfs_persistence_error(missing_value "${illegal}amin needs a value" "amin")
+lbfs_persistence_error(impactor_group "${illegal}impactor nobody is not a group" "impactor nobody")
+lbfs_persistence_error(wall_fix "${illegal}wall nve is not a fix wall/suspension" "wall nve")
+lbfs_persistence_error(pair_style
+  "${illegal}needs pair_style granular/suspension \\(alone, not in hybrid\\)" "norm 1"
+  PAIR "pair_style gran/hooke 4000 NULL 0 NULL 0 0" COEFF "* *")

@@ -1,0 +1,178 @@
+#!/usr/bin/python3
+"""compute contact/persistence through LAMMPS (tests/analysis/in.persistence, 64 spheres):
+
+1. against a direct computation: the touching pairs and their normal contact forces from stock
+   `compute pair/local p1 p2` (+ `property/local patom1 patom2`), |p1|/F0 with
+   F0 = 4/3 pi rho_f a_min^3 g, filtered by GUDHI. The compute reads the same Pair::single()
+   in the same state, so the values are the same doubles when the pair's orientation does not
+   matter: all spheres have one radius (with unequal radii h = r - a_i - a_j can round
+   differently for (i, j) and (j, i)), so births and deaths must agree exactly.
+   Wall links (compute pw) are recomputed here from the atom dump with the wall model of the
+   potentials file (hooke + gamma dashpot: F_n = k_n overlap - gamma v.n); compared to 1e-12
+   relative, since a compiler may fuse that multiply-add where Python rounds twice.
+2. serial vs mpirun -np 2 (newton off) and -np 4 (newton on): the global vectors (17 digits)
+   and the dumped diagrams are identical text.
+usage: run_persistence_check.py <lmp_lbfs> <lbfsplugin.so> <tests/analysis dir> <potentials dir>
+"""
+import math
+import os
+import random
+import re
+import subprocess
+import sys
+
+import gudhi
+
+lmp, plugin, here, potdir = sys.argv[1:5]
+NAMES = ("pg", "pi", "pw")
+
+
+def write_packing(path):
+    rng = random.Random(9183)
+    lines = ["LAMMPS data file: 64 spheres for compute contact/persistence", "", "64 atoms",
+             "2 atom types", "0 3.92 xlo xhi", "0 3.92 ylo yhi", "0 3.92 zlo zhi", "", "Atoms # sphere", ""]
+    vel = ["", "Velocities", ""]
+    for k in range(64):
+        i, j, l = k % 4, (k // 4) % 4, k // 16
+        x = [0.49 + 0.98 * c + rng.uniform(-0.012, 0.012) for c in (i, j, l)]
+        t, rho = (2, 4.0) if k == 63 else (1, 1.0)
+        lines.append(f"{k + 1} {t} 1.0 {rho} {x[0]:.17g} {x[1]:.17g} {x[2]:.17g}")
+        v = [rng.uniform(-0.3, 0.3) for _ in range(6)]
+        vel.append(f"{k + 1} " + " ".join(f"{c:.17g}" for c in v))
+    open(path, "w").write("\n".join(lines + vel) + "\n")
+
+
+def run(np_, newton):
+    out = f"pers_np{np_}_{newton}"
+    cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_), lmp, "-log",
+           out + ".log", "-nocite", "-screen", "none", "-var", "newton", newton, "-var",
+           "plugin", plugin, "-var", "potdir", potdir, "-var", "out", out, "-var", "data", "pers.data", "-in",
+           os.path.join(here, "in.persistence")]
+    subprocess.run(cmd, check=True, timeout=120)
+    log = open(out + ".log").read()
+    grid = [int(g) for g in re.search(r"(\d+) by (\d+) by (\d+) MPI processor grid", log).groups()]
+    assert grid[0] * grid[1] * grid[2] == np_, grid
+    lines = log.splitlines()
+    k = next(i for i, l in enumerate(lines) if l.split()[:2] == ["Step", "c_pg[1]"])
+    vec_text = lines[k + 1].split()[1:]
+    res = {"grid": grid, "vec_text": vec_text, "diagram_text": {}, "diagram": {}}
+    for n in NAMES:
+        rows = entries(out + "." + n)
+        res["diagram_text"][n] = rows
+        res["diagram"][n] = sorted((float(r[0]), float(r[1])) for r in rows)
+        res[n] = [float(v) for v in vec_text[5 * NAMES.index(n):5 * NAMES.index(n) + 5]]
+    res["pairs"] = [(int(float(r[0])), int(float(r[1])), float(r[2]), float(r[3]))
+                    for r in entries(out + ".pairs")]
+    res["atoms"] = {int(r[0]): [float(v) for v in r[1:]] for r in entries(out + ".atoms", "ATOMS")}
+    return res
+
+
+def entries(path, item="ENTRIES"):
+    text = open(path).read()
+    return [l.split() for l in text.split("ITEM: " + item)[1].strip().splitlines()[1:]]
+
+
+def gudhi_diagram(links):
+    best, vert = {}, {}
+    for a, b, v in links:
+        key = (min(a, b), max(a, b))
+        best[key] = min(v, best.get(key, v))
+    for (a, b), v in best.items():
+        vert[a] = min(v, vert.get(a, v))
+        vert[b] = min(v, vert.get(b, v))
+    index = {a: k for k, a in enumerate(sorted(vert))}    # GUDHI wants vertices >= 0 (walls < 0)
+    st = gudhi.SimplexTree()
+    for a, v in vert.items():
+        st.insert([index[a]], filtration=v)
+    for (a, b), v in best.items():
+        st.insert([index[a], index[b]], filtration=v)
+    return sorted((b, -1.0 if d == math.inf else d) for dim, (b, d) in st.persistence() if dim == 0)
+
+
+def wall_model():
+    kn = gamma = None
+    for line in open(os.path.join(potdir, "lbfs_authors.suspension")):
+        w = line.split()
+        if w[:3] == ["wall", "normal", "hooke"]:
+            kn = float(w[3])
+        if w[:3] == ["wall", "damping", "gamma"]:
+            gamma = float(w[3])
+    assert kn and gamma, "wall model not found in the potentials file"
+    return kn, gamma
+
+
+def direct(res):
+    atoms = res["atoms"]    # id -> type radius x y z vx vy vz
+    grains = {i for i, a in atoms.items() if a[0] == 1}
+    member = set(atoms)
+    a_min = min(atoms[i][1] for i in grains)
+    f0 = 4.0 / 3.0 * math.pi * 1.0 * a_min * a_min * a_min * 1.0
+    pg, pi = [], []
+    for a, b, fn, gap in res["pairs"]:
+        if gap >= 0.0:
+            continue
+        link = (a, b, abs(fn) / f0)
+        if a in grains and b in grains:
+            pg.append(link)
+        if (a in grains or b in grains) and a in member and b in member:
+            pi.append(link)
+    kn, gamma = wall_model()
+    lo, hi = 0.0, 3.92    # in.persistence's box
+    pw = list(pi)
+    for i in sorted(grains):
+        r, x, v = atoms[i][1], atoms[i][2:5], atoms[i][5:8]
+        for w, (d, side) in enumerate([(0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)]):
+            dist = x[d] - lo if side < 0 else hi - x[d]
+            h = dist - r
+            if h < 0.0:
+                vn = -side * v[d]    # v . n with n = -side e_d
+                pw.append((i, -(w + 1), abs(kn * -h - gamma * vn) / f0))
+    return {"pg": pg, "pi": pi, "pw": pw}, len(grains)
+
+
+def summary(diagram):
+    fin = [d - b for b, d in diagram if d >= 0.0]
+    return sum(fin), len(fin), len(diagram) - len(fin), max(fin, default=0.0)
+
+
+def close(x, y, rtol):
+    return abs(x - y) <= rtol * max(abs(x), abs(y), 1e-300)
+
+
+ok = True
+write_packing("pers.data")
+ref = run(1, "on")
+links, ngrains = direct(ref)
+assert ngrains == 63 and len(ref["pairs"]) > 100, (ngrains, len(ref["pairs"]))
+for n in NAMES:
+    want = gudhi_diagram(links[n])
+    got = ref["diagram"][n]
+    tp0, nf, ni, largest = summary(want)
+    vec = ref[n]
+    if n == "pw":
+        same = len(got) == len(want) and all(
+            close(g[0], w[0], 1e-12) and (g[1] == w[1] == -1.0 or close(g[1], w[1], 1e-12))
+            for g, w in zip(got, want))
+        rtol = 1e-12
+    else:
+        same = got == want
+        rtol = 1e-14    # TP0 from the same terms, maybe summed in another order
+    same = same and vec[2] == nf and vec[3] == ni and close(vec[0], tp0, rtol) and \
+        close(vec[1], tp0 / ngrains, rtol) and close(vec[4], largest, rtol) and nf > 0
+    print(f"{n}: {len(links[n])} links, {nf} finite + {ni} infinite pairs, TP0 {tp0:.12g}: "
+          f"{'matches' if same else 'DIFFERS from'} the direct computation")
+    if not same:
+        ok = False
+        print("  compute:", got, vec, "\n  direct: ", want)
+assert len(links["pi"]) > len(links["pg"]) and len(links["pw"]) > len(links["pi"]), \
+    "the impactor or the walls add no link: the test would not see them"
+
+for np_, newton in ((2, "off"), (4, "on")):
+    res = run(np_, newton)
+    same = res["vec_text"] == ref["vec_text"] and res["diagram_text"] == ref["diagram_text"]
+    print(f"np {np_} newton {newton} (grid {res['grid']}): "
+          f"{'identical to' if same else 'DIFFERS from'} serial")
+    if not same:
+        ok = False
+        print("  serial:", ref["vec_text"], "\n  mpi:   ", res["vec_text"])
+sys.exit(0 if ok else 1)
