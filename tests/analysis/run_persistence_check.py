@@ -3,15 +3,16 @@
 
 1. against a direct computation: the touching pairs and their normal contact forces from stock
    `compute pair/local p1 p2` (+ `property/local patom1 patom2`), |p1|/F0 with
-   F0 = 4/3 pi rho_f a_min^3 g, filtered by GUDHI. The compute reads the same Pair::single()
+   F0 = 4/3 pi rho_f a_min^3 g (default a_min = 0.5, and given by keywords) or a `norm`
+   number, filtered by GUDHI. The compute reads the same Pair::single()
    in the same state, so the values are the same doubles when the pair's orientation does not
    matter: all spheres have one radius (with unequal radii h = r - a_i - a_j can round
    differently for (i, j) and (j, i)), so births and deaths must agree exactly.
    Wall links (compute pw) are recomputed here from the atom dump with the wall model of the
    potentials file (hooke + gamma dashpot: F_n = k_n overlap - gamma v.n); compared to 1e-12
    relative, since a compiler may fuse that multiply-add where Python rounds twice.
-2. serial vs mpirun -np 2 (newton off) and -np 4 (newton on): the global vectors (17 digits)
-   and the dumped diagrams are identical text.
+2. serial vs mpirun -np 2 (newton off) and -np 4 (newton on), on this packing and on a
+   bidisperse one: the global vectors (17 digits) and the dumped diagrams are identical text.
 usage: run_persistence_check.py <lmp_lbfs> <lbfsplugin.so> <tests/analysis dir> <potentials dir>
 """
 import math
@@ -24,10 +25,10 @@ import sys
 import gudhi
 
 lmp, plugin, here, potdir = sys.argv[1:5]
-NAMES = ("pg", "pi", "pw")
+NAMES = ("pg", "pi", "pw", "pn", "pf")
 
 
-def write_packing(path):
+def write_packing(path, small=1.0, big=1.0):
     rng = random.Random(9183)
     lines = ["LAMMPS data file: 64 spheres for compute contact/persistence", "", "64 atoms",
              "2 atom types", "0 3.92 xlo xhi", "0 3.92 ylo yhi", "0 3.92 zlo zhi", "", "Atoms # sphere", ""]
@@ -36,17 +37,18 @@ def write_packing(path):
         i, j, l = k % 4, (k // 4) % 4, k // 16
         x = [0.49 + 0.98 * c + rng.uniform(-0.012, 0.012) for c in (i, j, l)]
         t, rho = (2, 4.0) if k == 63 else (1, 1.0)
-        lines.append(f"{k + 1} {t} 1.0 {rho} {x[0]:.17g} {x[1]:.17g} {x[2]:.17g}")
+        diam = big if (i + j + l) % 2 else small
+        lines.append(f"{k + 1} {t} {diam} {rho} {x[0]:.17g} {x[1]:.17g} {x[2]:.17g}")
         v = [rng.uniform(-0.3, 0.3) for _ in range(6)]
         vel.append(f"{k + 1} " + " ".join(f"{c:.17g}" for c in v))
     open(path, "w").write("\n".join(lines + vel) + "\n")
 
 
-def run(np_, newton):
-    out = f"pers_np{np_}_{newton}"
+def run(np_, newton, data="pers.data"):
+    out = f"pers_np{np_}_{newton}_{data[:-5]}"
     cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_), lmp, "-log",
            out + ".log", "-nocite", "-screen", "none", "-var", "newton", newton, "-var",
-           "plugin", plugin, "-var", "potdir", potdir, "-var", "out", out, "-var", "data", "pers.data", "-in",
+           "plugin", plugin, "-var", "potdir", potdir, "-var", "out", out, "-var", "data", data, "-in",
            os.path.join(here, "in.persistence")]
     subprocess.run(cmd, check=True, timeout=120)
     log = open(out + ".log").read()
@@ -107,13 +109,16 @@ def direct(res):
     member = set(atoms)
     a_min = min(atoms[i][1] for i in grains)
     f0 = 4.0 / 3.0 * math.pi * 1.0 * a_min * a_min * a_min * 1.0
-    pg, pi = [], []
+    f_pf = 4.0 / 3.0 * math.pi * 2.0 * 0.7 * 0.7 * 0.7 * 3.0    # density 2 gravity 3 amin 0.7
+    pg, pi, pn, pf = [], [], [], []
     for a, b, fn, gap in res["pairs"]:
         if gap >= 0.0:
             continue
         link = (a, b, abs(fn) / f0)
         if a in grains and b in grains:
             pg.append(link)
+            pn.append((a, b, abs(fn) / 2.5))
+            pf.append((a, b, abs(fn) / f_pf))
         if (a in grains or b in grains) and a in member and b in member:
             pi.append(link)
     kn, gamma = wall_model()
@@ -127,7 +132,7 @@ def direct(res):
             if h < 0.0:
                 vn = -side * v[d]    # v . n with n = -side e_d
                 pw.append((i, -(w + 1), abs(kn * -h - gamma * vn) / f0))
-    return {"pg": pg, "pi": pi, "pw": pw}, len(grains)
+    return {"pg": pg, "pi": pi, "pw": pw, "pn": pn, "pf": pf}, len(grains)
 
 
 def summary(diagram):
@@ -167,12 +172,17 @@ for n in NAMES:
 assert len(links["pi"]) > len(links["pg"]) and len(links["pw"]) > len(links["pi"]), \
     "the impactor or the walls add no link: the test would not see them"
 
-for np_, newton in ((2, "off"), (4, "on")):
-    res = run(np_, newton)
-    same = res["vec_text"] == ref["vec_text"] and res["diagram_text"] == ref["diagram_text"]
-    print(f"np {np_} newton {newton} (grid {res['grid']}): "
-          f"{'identical to' if same else 'DIFFERS from'} serial")
-    if not same:
-        ok = False
-        print("  serial:", ref["vec_text"], "\n  mpi:   ", res["vec_text"])
+# MPI on this packing and on a bidisperse one (diameters 0.97 and 1.13 alternating), where the
+# orientation in which a pair is evaluated could change the last bit
+write_packing("pers_bi.data", 0.97, 1.13)
+for data, serial in (("pers.data", ref), ("pers_bi.data", run(1, "on", "pers_bi.data"))):
+    for np_, newton in ((2, "off"), (4, "on")):
+        res = run(np_, newton, data)
+        same = res["vec_text"] == serial["vec_text"] and \
+            res["diagram_text"] == serial["diagram_text"]
+        print(f"{data}: np {np_} newton {newton} (grid {res['grid']}): "
+              f"{'identical to' if same else 'DIFFERS from'} serial (TP0 {res['vec_text'][0]})")
+        if not same:
+            ok = False
+            print("  serial:", serial["vec_text"], "\n  mpi:   ", res["vec_text"])
 sys.exit(0 if ok else 1)
