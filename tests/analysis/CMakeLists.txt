@@ -60,3 +60,11 @@ lbfs_persistence_error(wall_fix "${illegal}wall nve is not a fix wall/suspension
 lbfs_persistence_error(pair_style
   "${illegal}needs pair_style granular/suspension \\(alone, not in hybrid\\)" "norm 1"
   PAIR "pair_style gran/hooke 4000 NULL 0 NULL 0 0" COEFF "* *")
+
+# tools/plot_persistence.py (paper Fig. 8) on synthetic data with a known answer
+if(LBFS_DEBIAN_PYTHON)
+  add_test(NAME analysis_plot_persistence_tool
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/check_plot_persistence.py ${CMAKE_SOURCE_DIR}/tools)
+  set_tests_properties(analysis_plot_persistence_tool PROPERTIES LABELS "analysis"
+                       ENVIRONMENT "MPLBACKEND=Agg")
+endif()
