@@ -7,15 +7,15 @@
    style's own normal contact force in the current state (Pair::single(), p1 of compute
    pair/local; the wall fix's wall_contact()).
 
-   MPI: an occasional half list with newton off holds every pair with a ghost on both ranks;
-   the pair is evaluated only on the rank owning its smaller-tag atom, always with that atom
-   first, so each link is evaluated once and in the same orientation for any decomposition.
+   MPI: each pair is evaluated once, on the rank owning its smaller-ID atom, with that atom
+   first (lbfs_contact_pairs.h), so in the same orientation for any decomposition.
    The (tag, tag, value) triples are gathered to every rank, sorted canonically, and every rank
    runs the same filtration: the results do not depend on the number of ranks. */
 
 #include "compute_contact_persistence.h"
 
 #include "fix_wall_suspension.h"
+#include "lbfs_contact_pairs.h"
 #include "persistence_h0.h"
 
 #include "atom.h"
@@ -130,14 +130,7 @@ void ComputeLBFSContactPersistence::init()
     fnorm = 4.0 / 3.0 * MathConst::MY_PI * rho_f * a * a * a * grav;
   }
 
-  // an occasional half list with newton off (see the top of the file), sized like the pair's
-  const int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->pair = 0;
-  neighbor->requests[irequest]->compute = 1;
-  neighbor->requests[irequest]->occasional = 1;
-  neighbor->requests[irequest]->newton = 2;
-  NeighRequest *pairrequest = neighbor->find_request((void *) force->pair);
-  if (pairrequest) neighbor->requests[irequest]->size = pairrequest->size;
+  lbfs_contacts::request_contact_list(this, neighbor, force, instance_me);
 }
 
 void ComputeLBFSContactPersistence::init_list(int, NeighList *ptr)
@@ -156,8 +149,6 @@ void ComputeLBFSContactPersistence::compute_diagram()
   double **x = atom->x;
   int *mask = atom->mask, *type = atom->type;
   tagint *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const int member = groupbit | impactor_bit;
 
   std::vector<std::int64_t> ends;    // a0 b0 a1 b1 ...
   std::vector<double> values;
@@ -167,33 +158,21 @@ void ComputeLBFSContactPersistence::compute_diagram()
     values.push_back(std::fabs(fn) / fnorm);
   };
 
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i0 = list->ilist[ii];
-    const int *jlist = list->firstneigh[i0];
-    for (int jj = 0; jj < list->numneigh[i0]; jj++) {
-      const int j0 = jlist[jj] & NEIGHMASK;
-      if (!(mask[i0] & member) || !(mask[j0] & member)) continue;
-      if (!(mask[i0] & groupbit) && !(mask[j0] & groupbit)) continue;    // impactor-impactor
-      if (tag[i0] == tag[j0]) continue;                                 // a periodic self-image
-      int i = i0, j = j0;
-      if (tag[j0] < tag[i0]) {
-        if (j0 >= nlocal) continue;    // the rank owning j0 evaluates it
-        i = j0;
-        j = i0;
-      }
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      double fforce = 0.0;
-      pair->single(i, j, type[i], type[j], dx * dx + dy * dy + dz * dz, 1.0, 1.0, fforce);
-      if (pair->svector[1] < 0.0) add(tag[i], tag[j], pair->svector[0]);    // gap < 0: touching
-    }
-  }
+  lbfs_contacts::for_each_owned_pair(atom, list, groupbit | impactor_bit, groupbit, [&](int i, int j) {
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    double fforce = 0.0;
+    pair->single(i, j, type[i], type[j], dx * dx + dy * dy + dz * dz, 1.0, 1.0, fforce);
+    if (pair->svector[1] < 0.0) add(tag[i], tag[j], pair->svector[0]);    // gap < 0: touching
+  });
   if (wall) {
-    for (int i = 0; i < nlocal; i++) {
+    lbfs::suspension::PairOutput o;
+    lbfs::suspension::Vec3 n;
+    double dist = 0.0;
+    for (int i = 0; i < atom->nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;
-      for (int w = 0; w < wall->num_walls(); w++) {
-        double fn = 0.0;
-        if (wall->wall_contact(i, w, fn)) add(tag[i], -(w + 1), fn);    // walls: ids -1, -2, ...
-      }
+      for (int w = 0; w < wall->num_walls(); w++)
+        if (wall->wall_interaction(i, w, o, n, dist) && o.gap < 0.0)
+          add(tag[i], -(w + 1), o.fn_contact);    // walls: vertices -1, -2, ...
     }
   }
 

@@ -262,25 +262,24 @@ double FixLBFSWallSuspension::wall_distance(int w, const double *xi, sus::Vec3 &
   return (wside[w] < 0) ? xi[d] - pos : pos - xi[d];
 }
 
-bool FixLBFSWallSuspension::wall_contact(int i, int w, double &fn) const
+bool FixLBFSWallSuspension::wall_interaction(int i, int w, sus::PairOutput &out, sus::Vec3 &n,
+                                             double &dist) const
 {
-  fn = 0.0;
   if (!(atom->mask[i] & groupbit)) return false;
-  sus::Vec3 n;
-  const double h = wall_distance(w, atom->x[i], n) - atom->radius[i];
-  if (h >= 0.0) return false;
+  dist = wall_distance(w, atom->x[i], n);
+  const double h = dist - atom->radius[i];
+  if (h >= consts.reach) return false;    // beyond every sub-model (reach 0: not touching)
   sus::PairInput in;
   in.a1 = atom->radius[i];
   in.v1 = {atom->v[i][0], atom->v[i][1], atom->v[i][2]};
   in.w1 = {atom->omega[i][0], atom->omega[i][1], atom->omega[i][2]};
   in.meff = atom->rmass[i];
-  // a copy of the spring: the normal force does not depend on it, and nothing may change
+  // a copy of the spring, so that nothing changes
   double hist[sus::PairModel::kHistory] = {};
   if (use_history)
     for (int k = 0; k < nhist; k++) hist[k] = history[i][w * nhist + k];
-  const sus::PairOutput o = sus::evaluate_wall(consts, sus::wall_geometry(consts.lubrication, in.a1),
-                                               in, n, h, use_history ? hist : nullptr, dt, false);
-  fn = o.fn_contact;
+  out = sus::evaluate_wall(consts, sus::wall_geometry(consts.lubrication, in.a1), in, n, h,
+                           use_history ? hist : nullptr, dt, false);
   return true;
 }
 

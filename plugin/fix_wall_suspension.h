@@ -38,11 +38,15 @@ class FixLBFSWallSuspension : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
-  // For compute contact/persistence: the walls in use, and whether local atom i (in this fix's
-  // group) touches wall w in its current state, with the normal contact force fn (dashpot
-  // included). Evaluated anew; nothing is stored or updated.
+  // For compute contact/persistence and contact/network: the walls in use, the wall model, and
+  // the interaction of local atom i (in this fix's group) with wall w in its current state:
+  // false when i is out of the model's reach, else its parts in `out` (gap, normal contact
+  // force, ...), the wall normal n (towards the atom) and the centre's distance from the wall.
+  // Evaluated anew; nothing is stored or updated.
   int num_walls() const { return nwall; }
-  bool wall_contact(int i, int w, double &fn) const;
+  const lbfs::suspension::PairModel &wall_model() const { return model; }
+  bool wall_interaction(int i, int w, lbfs::suspension::PairOutput &out,
+                        lbfs::suspension::Vec3 &n, double &dist) const;
 
  protected:
   static constexpr int MAXWALL = 6;
