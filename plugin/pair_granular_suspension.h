@@ -45,6 +45,9 @@ class PairLBFSGranularSuspension : public Pair {
 
   // fluid dynamic viscosity in use (after init), for the wall fix and diagnostics
   double viscosity() const { return mu_f; }
+  // the model of type pair (itype, jtype) after init, read-only, for compute contact/network
+  // (in pair_granular_suspension_access.cpp)
+  const lbfs::suspension::PairModel &pair_model(int itype, int jtype) const;
 
   // Parse model keywords arg[iarg..narg) into m (shared with fix wall/suspension).
   // `command` names the command in error messages ("pair_coeff", "fix wall/suspension").

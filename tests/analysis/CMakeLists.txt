@@ -20,7 +20,8 @@ if(LBFS_DEBIAN_PYTHON)
 endif()
 
 if(LBFS_DEBIAN_PYTHON AND LBFS_MPIRUN)
-  # 64 spheres: against compute pair/local + GUDHI; serial vs -np 2 and -np 4 identical
+  # 64 spheres: contact/persistence against compute pair/local + GUDHI, contact/network against
+# pair/local and the atom positions; serial vs -np 2 and -np 4
   add_test(NAME analysis_contact_persistence_lammps
            COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_persistence_check.py $<TARGET_FILE:lmp_lbfs>
                    $<TARGET_FILE:lbfsplugin> ${here} ${CMAKE_SOURCE_DIR}/potentials
@@ -32,9 +33,12 @@ endif()
 # Illegal input stops the run with a message naming the keyword and what is allowed.
 set(run_check "${CMAKE_SOURCE_DIR}/tests/cmake/run_and_check.cmake")
 function(lbfs_persistence_error name regex args)
-  cmake_parse_arguments(E "" "PAIR;COEFF" "" ${ARGN})
+  cmake_parse_arguments(E "" "PAIR;COEFF;STYLE" "" ${ARGN})
   set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var plugin $<TARGET_FILE:lbfsplugin>
           -var args "${args}")
+  if(E_STYLE)
+    list(APPEND cmd -var style ${E_STYLE})
+  endif()
   if(E_PAIR)
     list(APPEND cmd -var pair "${E_PAIR}" -var coeff "${E_COEFF}")
   endif()
@@ -60,6 +64,17 @@ lbfs_persistence_error(wall_fix "${illegal}wall nve is not a fix wall/suspension
 lbfs_persistence_error(pair_style
   "${illegal}needs pair_style granular/suspension \\(alone, not in hybrid\\)" "norm 1"
   PAIR "pair_style gran/hooke 4000 NULL 0 NULL 0 0" COEFF "* *")
+set(illegal_net "Illegal compute contact/network command: ")
+lbfs_persistence_error(network_unknown_keyword
+  "${illegal_net}unknown keyword impactor \\(allowed: wall, select\\)" "impactor all"
+  STYLE contact/network)
+lbfs_persistence_error(network_select "${illegal_net}select some \\(allowed: all, contact\\)"
+  "select some" STYLE contact/network)
+lbfs_persistence_error(network_wall_fix "${illegal_net}wall nve is not a fix wall/suspension"
+  "wall nve" STYLE contact/network)
+lbfs_persistence_error(network_pair_style
+  "${illegal_net}needs pair_style granular/suspension \\(alone, not in hybrid\\)" "select all"
+  STYLE contact/network PAIR "pair_style gran/hooke 4000 NULL 0 NULL 0 0" COEFF "* *")
 
 # tools/plot_persistence.py (paper Fig. 8) on synthetic data with a known answer
 if(LBFS_DEBIAN_PYTHON)
