@@ -1,5 +1,6 @@
 # Analysis: persistent homology of the contact network (pure algorithm, against GUDHI,
-# compute contact/persistence through LAMMPS and MPI), plotting tools. Label: analysis.
+# compute contact/persistence through LAMMPS and MPI), compute contact/network, compute
+# force/split through a coupled run, plotting tools, error messages. Label: analysis.
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(test_persistence_h0 test_persistence_h0.cpp)
@@ -27,6 +28,16 @@ if(LBFS_DEBIAN_PYTHON AND LBFS_MPIRUN)
                    $<TARGET_FILE:lbfsplugin> ${here} ${CMAKE_SOURCE_DIR}/potentials
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(analysis_contact_persistence_lammps PROPERTIES LABELS "analysis;mpi"
+                       TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
+
+if(LBFS_DEBIAN_PYTHON AND LBFS_MPIRUN)
+  # compute force/split through a coupled run: parts sum to the total (1e-12), serial vs MPI
+  add_test(NAME analysis_force_split_coupled
+           COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/check_force_split.py $<TARGET_FILE:lmp_lbfs>
+                   $<TARGET_FILE:lbfsplugin> ${here} ${CMAKE_SOURCE_DIR}/potentials
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(analysis_force_split_coupled PROPERTIES LABELS "analysis;mpi"
                        TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
@@ -83,3 +94,14 @@ if(LBFS_DEBIAN_PYTHON)
   set_tests_properties(analysis_plot_persistence_tool PROPERTIES LABELS "analysis"
                        ENVIRONMENT "MPLBACKEND=Agg")
 endif()
+set(illegal_split "Illegal compute force/split command: ")
+lbfs_persistence_error(split_unknown_keyword
+  "${illegal_split}unknown keyword group \\(allowed: wall, fluid\\)" "group all" STYLE force/split)
+lbfs_persistence_error(split_wall_fix
+  "${illegal_split}wall nve is not a fix wall/suspension \\(define it before the compute\\)"
+  "wall nve" STYLE force/split)
+lbfs_persistence_error(split_fluid_fix "${illegal_split}fluid walls is not a fix lb/freesurface"
+  "fluid walls" STYLE force/split)
+lbfs_persistence_error(split_pair_style
+  "${illegal_split}needs pair_style granular/suspension \\(alone, not in hybrid\\)" "wall walls"
+  STYLE force/split PAIR "pair_style gran/hooke 4000 NULL 0 NULL 0 0" COEFF "* *")
