@@ -40,8 +40,9 @@ def read_dump_local(path):
             k += 4
             while not lines[k].startswith("ITEM: ENTRIES"):
                 k += 1
+            ncol = len(lines[k].split()) - 2    # "ITEM: ENTRIES c1 c2 ..."
             rows = [[float(v) for v in lines[k + 1 + r].split()] for r in range(n)]
-            snaps.append((step, np.array(rows).reshape(n, -1)))
+            snaps.append((step, np.array(rows, dtype=float).reshape(n, ncol)))
             k += 1 + n
         else:
             k += 1

@@ -28,4 +28,8 @@ echo "== impact: N=$N phi=$PHI mu=$MU u0=$U0 u* a_I=$AI, $STEPS steps (thermo be
   -var steps "$STEPS" -var out "$name"
 /usr/bin/python3 "$top/tools/plot_impact.py" "$name.dat" --aI "$AI" -o "$name.png" \
   --label "N=$N, phi=$PHI, mu=$MU, u0=$U0 u*"
-echo "== results in $out: $name.png (trajectory, forces), $name.dat, $name.dump, log.$name"
+/usr/bin/python3 "$top/tools/plot_persistence.py" --diagram "$name.persistence" \
+  --series "${name}_persistence.dat" --t v_t --tp "c_pers[2]" --force v_Fcs \
+  -o "${name}_persistence.png" >/dev/null
+echo "== results in $out: $name.png (trajectory, forces), ${name}_persistence.png (Fig. 8),"
+echo "   $name.dat, ${name}_split.dat (force by part), ${name}_persistence.dat, $name.dump, log.$name"

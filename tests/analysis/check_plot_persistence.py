@@ -3,7 +3,7 @@
 
 Diagram: a `dump local` file with two snapshots; step 500 holds App. C's diagram
 ((5, 30), (15, 25), (3, -1), (12, -1): TP0 = 35, largest 30 - 5 = 25), step 0 a single
-infinite pair (picking the wrong snapshot would show). Series: TP0/N = 2 exp(-((t - 0.30)/0.05)^2) and a force
+infinite pair, step 250 none (an empty network; picking the wrong snapshot would show). Series: TP0/N = 2 exp(-((t - 0.30)/0.05)^2) and a force
 40 exp(-((t - 0.32)/0.06)^2) + 5, written in LAMMPS time (t tau, tau = sqrt(1/2)) shifted by
 t0 = 0.1: the tool must give the peaks at t/tau = 0.30 and 0.32 (grid points, so to 1e-12),
 their heights, and the same correlation coefficient as numpy on the planted arrays.
@@ -28,7 +28,7 @@ def check(name, got, want, tol=1e-12):
 
 
 with open("synthetic.diagram", "w") as fh:
-    for step, rows in ((0, [(7.0, -1.0)]), (500, [(5, 30), (15, 25), (3, -1), (12, -1)])):
+    for step, rows in ((0, [(7.0, -1.0)]), (250, []), (500, [(5, 30), (15, 25), (3, -1), (12, -1)])):
         fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(rows)}\n"
                  "ITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ENTRIES c_p[1] c_p[2]\n")
         fh.writelines(f"{b} {d}\n" for b, d in rows)
