@@ -16,8 +16,8 @@
    pair/local's p1, p2, p3, p10 (the same single() calls: exact); branch vectors and contact
    points from the dumped positions to 1e-12 (a normalised n times a length, rounded otherwise);
    repulsion and flags from the potentials file's model; wall rows as in 1.
-3. serial vs mpirun -np 2 (newton off) and -np 4 (newton on), on this packing and on a
-   bidisperse one: contact/persistence's global vectors (17 digits) and dumped diagrams are
+3. serial vs mpirun -np 2 (newton off) and -np 4 (newton on), on this packing, on a
+   bidisperse one and on this one periodic in x and y: contact/persistence's global vectors (17 digits) and dumped diagrams are
    identical text; contact/network has the same rows and flags, values to 1e-12 relative (a pair
    may be evaluated from its other atom).
 usage: run_persistence_check.py <lmp_lbfs> <lbfsplugin.so> <tests/analysis dir> <potentials dir>
@@ -51,11 +51,11 @@ def write_packing(path, small=1.0, big=1.0):
     open(path, "w").write("\n".join(lines + vel) + "\n")
 
 
-def run(np_, newton, data="pers.data"):
-    out = f"pers_np{np_}_{newton}_{data[:-5]}"
+def run(np_, newton, data="pers.data", pxy="f"):
+    out = f"pers_np{np_}_{newton}_{data[:-5]}_{pxy}"
     cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_), lmp, "-log",
            out + ".log", "-nocite", "-screen", "none", "-var", "newton", newton, "-var",
-           "plugin", plugin, "-var", "potdir", potdir, "-var", "out", out, "-var", "data", data, "-in",
+           "plugin", plugin, "-var", "potdir", potdir, "-var", "out", out, "-var", "data", data, "-var", "pxy", pxy, "-in",
            os.path.join(here, "in.persistence")]
     subprocess.run(cmd, check=True, timeout=120)
     log = open(out + ".log").read()
@@ -290,12 +290,14 @@ ok = check_network(ref, -1) and ok
 # MPI on this packing and on a bidisperse one (diameters 0.97 and 1.13 alternating), where the
 # orientation in which a pair is evaluated could change the last bit
 write_packing("pers_bi.data", 0.97, 1.13)
-for data, serial in (("pers.data", ref), ("pers_bi.data", run(1, "on", "pers_bi.data"))):
+# and on the first packing periodic in x and y, contacts across the periodic faces included
+for data, pxy, serial in (("pers.data", "f", ref), ("pers_bi.data", "f", run(1, "on", "pers_bi.data")),
+                          ("pers.data", "p", run(1, "on", "pers.data", "p"))):
     for np_, newton in ((2, "off"), (4, "on")):
-        res = run(np_, newton, data)
+        res = run(np_, newton, data, pxy)
         same = res["vec_text"] == serial["vec_text"] and \
             res["diagram_text"] == serial["diagram_text"]
-        print(f"{data}: np {np_} newton {newton} (grid {res['grid']}): "
+        print(f"{data}{' periodic x y' if pxy == 'p' else ''}: np {np_} newton {newton} (grid {res['grid']}): "
               f"{'identical to' if same else 'DIFFERS from'} serial (TP0 {res['vec_text'][0]})")
         net_same = same_rows(res["net0"], serial["net0"], 1e-12)
         print(f"  contact/network rows at step 0: {'same' if net_same else 'DIFFERENT'}")
