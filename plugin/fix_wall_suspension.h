@@ -38,6 +38,16 @@ class FixLBFSWallSuspension : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
+  // For compute contact/persistence and contact/network: the walls in use, the wall model, and
+  // the interaction of local atom i (in this fix's group) with wall w in its current state:
+  // false when i is out of the model's reach, else its parts in `out` (gap, normal contact
+  // force, ...), the wall normal n (towards the atom) and the centre's distance from the wall.
+  // Evaluated anew; nothing is stored or updated.
+  int num_walls() const { return nwall; }
+  const lbfs::suspension::PairModel &wall_model() const { return model; }
+  bool wall_interaction(int i, int w, lbfs::suspension::PairOutput &out,
+                        lbfs::suspension::Vec3 &n, double &dist) const;
+
  protected:
   static constexpr int MAXWALL = 6;
   int nwall;
@@ -54,6 +64,8 @@ class FixLBFSWallSuspension : public Fix {
   double **history;          // [atom][wall * nhist + k]
   double fwall[3 * MAXWALL], fwall_all[3 * MAXWALL];
   int force_flag;
+  // distance of centre xi from wall w and the wall's unit normal towards the atom
+  double wall_distance(int w, const double *xi, lbfs::suspension::Vec3 &n) const;
 };
 
 }    // namespace LAMMPS_NS
