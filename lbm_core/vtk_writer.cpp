@@ -34,7 +34,16 @@ template <class T> void append(std::vector<unsigned char> &v, T x)
   v.insert(v.end(), p, p + sizeof(T));
 }
 
-void write_block(const Fluid &fluid, const Block &b, const std::string &file)
+std::string geometry(const VtkUnits &u)
+{
+  std::ostringstream s;
+  s.precision(17);
+  s << "Origin=\"" << u.origin[0] << ' ' << u.origin[1] << ' ' << u.origin[2] << "\" Spacing=\""
+    << u.spacing << ' ' << u.spacing << ' ' << u.spacing << '"';
+  return s.str();
+}
+
+void write_block(const Fluid &fluid, const Block &b, const std::string &file, const VtkUnits &u)
 {
   const Int3 e = b.extent(), o = b.offset();
   const double rho_gas = fluid.params().rho_gas;
@@ -47,9 +56,9 @@ void write_block(const Fluid &fluid, const Block &b, const std::string &file)
         const CellSample s = fluid.sample(b, b.index(x, y, z));
         const bool fl = is_fluid(s.type);
         append(arrays[0].bytes, s.fill);
-        append(arrays[1].bytes, fl ? s.rho : 0.0);
-        append(arrays[2].bytes, fl ? (s.rho - rho_gas) / 3.0 : 0.0);
-        for (int d = 0; d < 3; ++d) append(arrays[3].bytes, s.u[d]);
+        append(arrays[1].bytes, fl ? s.rho * u.density : 0.0);
+        append(arrays[2].bytes, fl ? (s.rho - rho_gas) / 3.0 * u.pressure : 0.0);
+        for (int d = 0; d < 3; ++d) append(arrays[3].bytes, s.u[d] * u.velocity);
         append(arrays[4].bytes, static_cast<std::uint8_t>(s.type));
       }
   std::ofstream out(file, std::ios::binary);
@@ -57,7 +66,7 @@ void write_block(const Fluid &fluid, const Block &b, const std::string &file)
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
       << "  <ImageData WholeExtent=\"" << extent_string(o, e)
-      << "\" Origin=\"-0.5 -0.5 -0.5\" Spacing=\"1 1 1\">\n"
+      << "\" " << geometry(u) << ">\n"
       << "    <Piece Extent=\"" << extent_string(o, e) << "\">\n"
       << "      <CellData Scalars=\"fill\" Vectors=\"velocity\">\n";
   std::uint64_t offset = 0;
@@ -79,7 +88,7 @@ void write_block(const Fluid &fluid, const Block &b, const std::string &file)
 
 }    // namespace
 
-std::vector<std::string> write_vti(Fluid &fluid, const std::string &basename)
+std::vector<std::string> write_vti(Fluid &fluid, const std::string &basename, const VtkUnits &units)
 {
   const std::vector<std::array<Int3, 2>> boxes = fluid.halo().all_boxes();
   std::vector<std::string> written;
@@ -88,7 +97,7 @@ std::vector<std::string> write_vti(Fluid &fluid, const std::string &basename)
     std::size_t k = 0;
     while (k < boxes.size() && !(boxes[k][0] == b.offset())) ++k;
     if (k == boxes.size()) throw Error("lbfs::write_vti: block not listed by the halo exchange");
-    write_block(fluid, b, piece_name(k));
+    write_block(fluid, b, piece_name(k), units);
     written.push_back(piece_name(k));
   }
   if (boxes.size() > 1 && fluid.halo().rank() == 0) {
@@ -98,7 +107,7 @@ std::vector<std::string> write_vti(Fluid &fluid, const std::string &basename)
     out << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"PImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "  <PImageData WholeExtent=\"" << extent_string({0, 0, 0}, fluid.domain().size)
-        << "\" GhostLevel=\"0\" Origin=\"-0.5 -0.5 -0.5\" Spacing=\"1 1 1\">\n"
+        << "\" GhostLevel=\"0\" " << geometry(units) << ">\n"
         << "    <PCellData Scalars=\"fill\" Vectors=\"velocity\">\n"
         << "      <PDataArray type=\"Float64\" Name=\"fill\" NumberOfComponents=\"1\"/>\n"
         << "      <PDataArray type=\"Float64\" Name=\"density\" NumberOfComponents=\"1\"/>\n"

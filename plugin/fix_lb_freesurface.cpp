@@ -1200,10 +1200,16 @@ void FixLBFSFreeSurface::end_of_step()
 void FixLBFSFreeSurface::write_vtk()
 {
   // <prefix>_<step>_b<k>.vti per rank (+ <prefix>_<step>.pvti from rank 0 when decomposed),
-  // lattice units, cell (i,j,k) centred at (i,j,k).
+  // in LAMMPS units on the box (cell corners at boxlo + i dx), so ParaView overlays the dumps.
   const std::string base = fmt::format("{}_{}", vtk_prefix_, update->ntimestep);
+  lbfs::VtkUnits u;
+  for (int d = 0; d < 3; ++d) u.origin[d] = domain->boxlo[d];
+  u.spacing = dx_;
+  u.density = rho_f_;
+  u.velocity = u_scale_;
+  u.pressure = rho_f_ * u_scale_ * u_scale_; // lattice pressure unit rho_f (dx/dt_LB)^2
   try {
-    lbfs::write_vti(*impl_->fluid, base);
+    lbfs::write_vti(*impl_->fluid, base, u);
   } catch (lbfs::Error &e) {
     error->one(FLERR, "Fix lb/freesurface: vtk output: {}", e.what());
   }

@@ -436,3 +436,36 @@ TEST(FixLBFreeSurface, SubstepsWithImpactorTrackSmallerTimeStep)
   EXPECT_NEAR(vz[1] / vz[0], 1.0, 1e-2);
   EXPECT_LT(std::fabs(mass[1][1] / mass[1][0] - 1), 1e-12);
 }
+
+// The fix's VTK files are in LAMMPS units on the box (ParaView overlays them on the dumps):
+// Origin = boxlo, Spacing = dx, and the gauge pressure of the resting tank is rho_f g (H - z)
+// at the cell centres (1 %, the hydrostatic profile of the test above is exact to 0.2 %).
+TEST(FixLBFreeSurface, VtkOutputInLammpsUnits)
+{
+  Instance lmp;
+  lmp.cmds(tank);
+  lmp.cmd(std::string(fluid_fix) + " vtk 400 units_vtk");
+  lmp.cmd("run 400");
+  std::ifstream in("units_vtk_400_b0.vti", std::ios::binary);
+  ASSERT_TRUE(in.good());
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(bytes.find("Origin=\"0 0 0\" Spacing=\"0.20000000000000001 0.20000000000000001 "
+                       "0.20000000000000001\""),
+            std::string::npos);
+  // Appended arrays in order fill, density, pressure, each after its UInt64 byte count.
+  const std::size_t n = 20 * 20 * 22;
+  std::size_t at = bytes.find("<AppendedData encoding=\"raw\">");
+  ASSERT_NE(at, std::string::npos);
+  at = bytes.find('_', at) + 1;
+  at += 2 * (8 + 8 * n) + 8; // skip fill and density, then the pressure count
+  double worst = 0.0;
+  for (int k = 0; k < 10; ++k) { // liquid cells well below the surface, column (3, 4)
+    double p;
+    std::memcpy(&p, bytes.data() + at + 8 * (3 + 20 * (4 + 20 * k)), 8);
+    const double expected = 1.0 * 20.0 * (2.5 - (0.2 * k + 0.1));
+    worst = std::max(worst, std::fabs(p / expected - 1.0));
+  }
+  std::printf("[ vtk units ] worst relative pressure error %.2e\n", worst);
+  EXPECT_LT(worst, 0.01);
+  for (const char *f : {"units_vtk_0_b0.vti", "units_vtk_400_b0.vti"}) std::remove(f);
+}
