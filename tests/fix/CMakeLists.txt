@@ -12,7 +12,8 @@ target_link_libraries(test_lbfs_mpi_check PRIVATE lbfs_lammps_headers lbfs_gtest
 gtest_discover_tests(test_lbfs_mpi_check PROPERTIES LABELS "fix")
 
 add_executable(test_fix_lb_lammps test_fix_lb_lammps.cpp)
-target_include_directories(test_fix_lb_lammps PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
+target_include_directories(test_fix_lb_lammps PRIVATE "${CMAKE_SOURCE_DIR}/plugin"
+                                                      "${CMAKE_SOURCE_DIR}/tests/common")
 target_link_libraries(test_fix_lb_lammps PRIVATE lbfs_plugin_command GTest::gtest_main
                                                  lbfs_warnings)
 target_compile_definitions(test_fix_lb_lammps PRIVATE LBFS_PLUGIN_PATH="$<TARGET_FILE:lbfsplugin>")

@@ -2,6 +2,7 @@
 // conservation, Archimedes on a fixed impactor piercing the surface, the added-mass start of a
 // released dense sphere, continuation across runs and through write_restart/read_restart,
 // and the viscosity/density the pair style reads through Fix::extract().
+#include "lammps_instance.h"
 #include "plugin_command.h"
 
 #include "fix.h"
@@ -21,31 +22,7 @@
 
 namespace {
 
-struct Instance {
-  void *handle;
-  Instance()
-  {
-    const char *args[] = {"lbfs_fix_test", "-log", "none", "-screen", "none", "-nocite"};
-    handle = lammps_open_no_mpi(6, const_cast<char **>(args), nullptr);
-    lbfs::install_plugin_command(static_cast<LAMMPS_NS::LAMMPS *>(handle));
-    cmd("plugin load " LBFS_PLUGIN_PATH);
-  }
-  ~Instance() { lammps_close(handle); }
-  void cmd(const std::string &c) { lammps_command(handle, c.c_str()); }
-  void cmds(const std::vector<std::string> &cs)
-  {
-    for (const auto &c : cs) cmd(c);
-  }
-  // Element i (1-based) of fix ID's global vector.
-  double fixv(const char *id, int i)
-  {
-    void *p = lammps_extract_fix(handle, id, 0, 1, i - 1, 0);
-    const double v = p ? *static_cast<double *>(p) : NAN;
-    lammps_free(p);
-    return v;
-  }
-  double var(const char *name) { return lammps_get_thermo(handle, name); }
-};
+using lbfs_test::Instance;
 
 // The fluid state of a restart file: the header of the fix's record (from the lb/freesurface
 // magic number; header[9] is its length), then the cells of the lattice side file the record
