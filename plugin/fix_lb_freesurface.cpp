@@ -96,6 +96,13 @@ struct FixLBFSFreeSurface::Impl {
   // Direct forcing: one copy per tag among this rank's owned + ghost atoms, and its atom index.
   std::vector<lbfs::SphereState> df_states;
   std::vector<int> df_index;
+  // What the LB steps of one MD step sum for scatter_forces() (lattice units).
+  struct StepSums {
+    std::vector<double> bb_load, df_load, df_inner, df_immersed; // 6, 6, 6, kImmersed per body
+    std::vector<unsigned char> outside;                          // per grain copy
+    double wall[18] = {0};
+    double umax = 0.0;
+  } sums;
 };
 
 /* ---------------------------------------------------------------------- */
@@ -814,16 +821,35 @@ void FixLBFSFreeSurface::apply_hydro_forces()
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   The coupled step, in three parts: the bodies from LAMMPS to the lattice, the fluid steps of
+   this MD step, the hydrodynamic forces back to the atoms.
+------------------------------------------------------------------------- */
+
 void FixLBFSFreeSurface::advance_fluid()
+{
+  // Previous velocities of the grains' ghost copies (interior-fluid term).
+  if (physical_grains_ && coupled_bit_ && vprev_valid_) comm->forward_comm_fix(this, 6);
+  gather_bodies();
+  step_fluid();
+  scatter_forces();
+}
+
+// substeps_ LB steps with the bodies on their straight path over this MD step; the loads,
+// wall forces and immersion sums of every step are summed into impl_->sums.
+void FixLBFSFreeSurface::step_fluid()
 {
   Impl &m = *impl_;
   const bool interior = physical_grains_ && coupled_bit_ && vprev_valid_;
-  if (interior) comm->forward_comm_fix(this, 6);
-  gather_bodies();
   const std::size_t nbb = m.bb_states.size(), ndf = m.df_states.size();
-  std::vector<double> bb_load(6 * nbb, 0.0), df_load(6 * ndf, 0.0);
-  std::vector<double> df_inner(physical_grains_ ? 6 * ndf : 0, 0.0);
-  std::vector<double> df_immersed(physical_grains_ ? kImmersed * ndf : 0, 0.0);
+  Impl::StepSums &sum = m.sums;
+  sum.bb_load.assign(6 * nbb, 0.0);
+  sum.df_load.assign(6 * ndf, 0.0);
+  sum.df_inner.assign(physical_grains_ ? 6 * ndf : 0, 0.0);
+  sum.df_immersed.assign(physical_grains_ ? kImmersed * ndf : 0, 0.0);
+  sum.outside.assign(ndf, 0);
+  std::vector<double> &bb_load = sum.bb_load, &df_load = sum.df_load, &df_inner = sum.df_inner,
+                      &df_immersed = sum.df_immersed;
   std::vector<lbfs::SphereState> df_prev;
   if (interior) { // the same copies as df_states, with last step's velocities (lattice units)
     df_prev = m.df_states;
@@ -833,9 +859,11 @@ void FixLBFSFreeSurface::advance_fluid()
         df_prev[p].omega[k] = vprev_[m.df_index[p]][3 + k] * dt_lb_;
       }
   }
-  double wall[18] = {0.0};
-  double umax = 0.0;
-  std::vector<unsigned char> outside_flag(ndf, 0);
+  double *wall = sum.wall;
+  for (int k = 0; k < 18; ++k) wall[k] = 0.0;
+  double &umax = sum.umax;
+  umax = 0.0;
+  std::vector<unsigned char> &outside_flag = sum.outside;
   for (int s = 0; s < substeps_; ++s) {
     try {
       // Substep s of n: the bodies move on a straight line at v(t + dt/2) and reach x(t + dt)
@@ -905,6 +933,21 @@ void FixLBFSFreeSurface::advance_fluid()
     }
   }
 
+}
+
+// Hydrodynamic force and torque of the LB steps onto the atoms: bounce-back bodies (summed over
+// ranks), direct-forced grains (ghost copies reverse-communicated; buoyancy and interior term
+// under convention physical); the output vector.
+void FixLBFSFreeSurface::scatter_forces()
+{
+  Impl &m = *impl_;
+  const std::size_t nbb = m.bb_states.size(), ndf = m.df_states.size();
+  Impl::StepSums &sum = m.sums;
+  const std::vector<double> &bb_load = sum.bb_load, &df_load = sum.df_load,
+                            &df_inner = sum.df_inner, &df_immersed = sum.df_immersed;
+  const std::vector<unsigned char> &outside_flag = sum.outside;
+  const double *wall = sum.wall;
+  const double umax = sum.umax;
   // Per-atom hydrodynamic force/torque (mean over the substeps, LAMMPS units).
   const double fs = f_scale_ / substeps_, ts = f_scale_ * dx_ / substeps_;
   const int nall = atom->nlocal + atom->nghost;

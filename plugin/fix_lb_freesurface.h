@@ -123,6 +123,8 @@ class FixLBFSFreeSurface : public Fix {
   lbfs::Fluid &fluid(); // for the restart unit (Impl is private to fix_lb_freesurface.cpp)
   void report_lattice_io(const char *what, const std::string &file, double seconds);
   void advance_fluid();
+  void step_fluid();
+  void scatter_forces();
   void gather_bodies();
   void add_grain_buoyancy(double total[3]);
   void apply_hydro_forces();
