@@ -8,7 +8,7 @@ target_compile_definitions(lbfs_gtest_mpi_main PRIVATE OMPI_SKIP_MPICXX)
 
 # Tests are grouped by folder; each folder labels its tests. Slow validation runs carry the
 # label `long` and stay out of the default run (`ctest -LE long`).
-foreach(sub plugin lbm_core pair fix compute regression stability)
+foreach(sub plugin lbm_core pair fix compute regression stability tools)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt")
     add_subdirectory(${sub})
   endif()

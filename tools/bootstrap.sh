@@ -12,7 +12,8 @@ cache=${LBFS_CACHE:-$top/.cache}
 src_dir=$cache/lammps-src
 
 packages=(lammps liblammps-dev libeigen3-dev libopenmpi-dev openmpi-bin libgtest-dev
-          cmake g++ make pkg-config python3-numpy python3-matplotlib xz-utils dpkg-dev)
+          cmake g++ make pkg-config python3-numpy python3-matplotlib python3-scipy xz-utils
+          dpkg-dev)
 
 say() { printf 'bootstrap: %s\n' "$*"; }
 die() { printf 'bootstrap: ERROR: %s\n' "$*" >&2; exit 1; }

@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""Paper Fig. 3: the force on the impactor split into its parts (a) and the bottom-wall force (b).
+
+    /usr/bin/python3 tools/fig3_forces.py impact_*.dat [--aI 2.25] [--labels a,b] -o fig3.png
+
+Inputs: in.impact time series. (a) F^I_z/F0: total (solid; suspension + walls, the impactor's
+weight excluded), contact + lubrication + repulsion F_c = total - hydrodynamic (dashed), and
+hydrodynamic F_h (dot-dashed); up > 0. (b) the total force on the bottom wall, down > 0 (solid),
+and its grain-contact part (dotted). Extra columns of a run (e.g. a force split compute's parts)
+are drawn in (a) with --extra col,col (already in F0). t = 0 at impact (a_I: --aI or the dump).
+Prints per run the peak of each part after impact and the impulse J over 0.1 tau.
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lbfs_analysis as la  # noqa: E402
+
+NEED = ("v_t", "v_zI", "v_Ftot", "v_Fc", "v_Fh", "v_Fbot", "v_Fbotp")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("files", nargs="+", help="in.impact time series (.dat)")
+    ap.add_argument("--aI", help="impactor radius/a_min, one value or one per file")
+    ap.add_argument("--labels", help="comma-separated legend labels (default: file names)")
+    ap.add_argument("--extra", default="", help="more force columns (in F0) for panel (a)")
+    ap.add_argument("--tmax", type=float, default=None, help="last t/tau drawn")
+    ap.add_argument("-o", "--out", default="fig3.png", help="figure (png, pdf, svg)")
+    a = ap.parse_args(argv)
+    extra = [c for c in a.extra.split(",") if c]
+    try:
+        files = la.expand(a.files)
+        aIs = la.per_file(a.aI, len(files), "--aI")
+        labels = a.labels.split(",") if a.labels else [os.path.basename(f) for f in files]
+        if len(labels) != len(files):
+            raise ValueError(f"--labels: {len(labels)} labels for {len(files)} files")
+        runs = []
+        for f, aI in zip(files, aIs):
+            d = la.read_series(f, NEED + tuple(extra))
+            aI = la.impactor_radius(f, aI)
+            k = la.impact_index(d, aI)
+            sm = la.summary(d, aI)
+            print(f"{f}: peak F_tot {sm['peak_Ftot_F0']:.5g}, F_c {sm['peak_Fc_F0']:.5g}, "
+                  f"F_h {sm['peak_Fh_F0']:.5g}, bottom wall {sm['peak_Fbot_F0']:.5g} "
+                  f"(grains {sm['peak_Fbot_grains_F0']:.5g}) F0; J = {sm['impulse_F0tau']:.5g} F0 tau")
+            runs.append({c: d[c][k:] for c in NEED + tuple(extra)} | {"t": d["v_t"][k:] - d["v_t"][k]})
+    except ValueError as e:
+        sys.exit(f"fig3_forces: {e}")
+    plt = la.pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4), sharex=True)
+    for j, (r, lab) in enumerate(zip(runs, labels)):
+        keep = r["t"] <= a.tmax if a.tmax is not None else slice(None)
+        t, col = r["t"][keep], f"C{j % 10}"
+        ax[0].plot(t, r["v_Ftot"][keep], "-", color=col, label=f"{lab}: total")
+        ax[0].plot(t, r["v_Fc"][keep], "--", color=col, label=f"{lab}: contact")
+        ax[0].plot(t, r["v_Fh"][keep], "-.", color=col, label=f"{lab}: hydrodynamic")
+        for c, ls in zip(extra, (":", (0, (1, 3)), (0, (5, 1)))):
+            ax[0].plot(t, r[c][keep], ls=ls, color=col, label=f"{lab}: {c}")
+        ax[1].plot(t, -r["v_Fbot"][keep], "-", color=col, label=f"{lab}: total")
+        ax[1].plot(t, -r["v_Fbotp"][keep], ":", color=col, label=f"{lab}: grain contacts")
+    ax[0].set_ylabel(r"$F^I_z/F_0$ (up > 0)")
+    ax[1].set_ylabel(r"bottom-wall force $/F_0$ (down > 0)")
+    for x in ax:
+        x.axhline(0, color="k", lw=0.5)
+        x.set_xlabel(r"$t/\tau$ (0 at impact)")
+        x.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+    print(f"fig3_forces: wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
