@@ -11,3 +11,9 @@ foreach(t fig2_fig3 fig4_fit fig5_phase fig6b_impulse figB_collapse sweep_stub)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(tools_${t} PROPERTIES LABELS "analysis" TIMEOUT 120)
 endforeach()
+# The sweep driver through LAMMPS: 2 x 2 tiny runs (N = 30, 300 steps), interrupted and
+# resumed; ~25 s on one core.
+add_test(NAME tools_sweep_real COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/test_sweep_real.py ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(tools_sweep_real PROPERTIES LABELS "analysis" TIMEOUT 300
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
