@@ -2,14 +2,15 @@
 # The main job: pack a suspension, drop the impactor, plot. Output in examples/impact/output/.
 #   bash examples/impact/run.sh [build-dir]     (make example does this)
 # Environment: N (300), PHI (0.54), MU (1.0), U0 (4.26), AI (2.25), STEPS (2000), NP (1: MPI
-# ranks), CONV (physical | authors: the grains' momentum balance), OUT (output folder).
+# ranks), CONV (physical | authors: the grains' momentum balance), OUT (output folder),
+# IMAGE (500: a mid-slice PNG every this many steps, paper Fig. 1d; 0: none).
 # The paper's N = 2000 run: N=2000 AI=4.5 (hours on 2 cores).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 top=$(cd "$here/../.." && pwd)
 build=$(cd "${1:-$top/build}" && pwd)
 N=${N:-300} PHI=${PHI:-0.54} MU=${MU:-1.0} U0=${U0:-4.26} AI=${AI:-2.25} STEPS=${STEPS:-2000}
-NP=${NP:-1} CONV=${CONV:-physical}
+NP=${NP:-1} CONV=${CONV:-physical} IMAGE=${IMAGE:-500}
 out=${OUT:-$here/output}
 mkdir -p "$out" && cd "$out"
 lmp=("$build/plugin/lmp_lbfs")
@@ -27,7 +28,7 @@ name=impact_N${N}_phi${PHI}_mu${MU}_u${U0}
 echo "== impact: N=$N phi=$PHI mu=$MU u0=$U0 u* a_I=$AI, $STEPS steps (thermo below is the progress)"
 "${lmp[@]}" -in "$here/in.impact" -log "log.$name" -var lbfs_plugin "$build/plugin/lbfsplugin.so" \
   -var potdir "$top/potentials" -var pack "$pack" -var mu "$MU" -var u0 "$U0" -var aI "$AI" \
-  -var steps "$STEPS" -var conv "$CONV" -var out "$name"
+  -var steps "$STEPS" -var conv "$CONV" -var image "$IMAGE" -var out "$name"
 /usr/bin/python3 "$top/tools/plot_impact.py" "$name.dat" --aI "$AI" -o "$name.png" \
   --label "N=$N, phi=$PHI, mu=$MU, u0=$U0 u*, $CONV"
 echo "== results in $out: $name.png (trajectory, forces), $name.dat, $name.dump, log.$name"

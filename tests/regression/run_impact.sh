@@ -20,7 +20,7 @@ lmp=$build/plugin/lmp_lbfs
   -var aI 2.25 -var out pack.data
 OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} "$lmp" -in "$top/examples/impact/in.impact" -log log.reg \
   -screen none -var lbfs_plugin "$build/plugin/lbfsplugin.so" -var potdir "$top/potentials" \
-  -var pack pack.data -var steps 150 -var dumpevery 150 -var out reg
+  -var pack pack.data -var steps 150 -var dumpevery 150 -var image 0 -var out reg
 # The reference dump keeps the last snapshot's id, x, v (a few kB).
 $py "$here/trim_dump.py" reg.dump reg_final.dump
 if [ "${3:-}" = "--update" ]; then
