@@ -15,15 +15,13 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lbfs_analysis import impact_index  # noqa: E402
 from lbfs_timeseries import read_ave_time  # noqa: E402
 
 
 def summarise(d, aI):
     t, z, uz = d["v_t"], d["v_zI"], d["v_uz"]
-    hit = np.nonzero(z <= aI)[0]
-    if len(hit) == 0:
-        raise ValueError("the impactor never reached the surface (z_I > a_I throughout)")
-    t0 = t[hit[0]]
+    t0 = t[impact_index(d, aI)]
     after = t >= t0
     k_min = np.argmin(np.where(after, z, np.inf))
     later = np.arange(len(t)) > k_min
