@@ -8,7 +8,8 @@ starts exactly the points not done after the interruption, once each (a run that
 after the signal but before it was recorded counts as not done), and makes a packing once per phi; the final CSV has all four rows done, with the planted rebound
 (yes for mu = 1, no for mu = 0), the threshold stated, the planted maximum penetration
 (1 + phi, to one sample's change of h near the deepest point, 2e-3), the planted peak forces,
-and J = 0.1 x the constant force; a third invocation runs nothing.
+and J = 0.1 x the constant force; a third invocation runs nothing. Points from a CSV file
+keep their inputs (a_I from N or the file, the convention) in the rows and the run names.
 """
 import csv
 import os
@@ -99,6 +100,27 @@ def main():
         out = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=60)
         assert out.returncode == 0 and "4 already done, 0 to run" in out.stdout, out.stdout
         assert len(lines(log)) == n_before, "a finished run was rerun"
+        # explicit points from a CSV: missing columns from the command line, a_I from N or the
+        # file, the convention in the run name; the stub (in.impact's -var) sees the same inputs
+        pts = os.path.join(d, "points.csv")
+        with open(pts, "w") as fh:
+            fh.write("phi,mu,conv,N,aI\n0.54,0.5,authors,600,\n0.5,1,physical,300,1.5\n")
+        env0 = dict(env, STUB_SLEEP="0")
+        cmd2 = [sys.executable, TOOL, "--points", pts, "--u0", "3", "--steps", "10", "--cores", "1",
+                "--out", os.path.join(d, "sw2"), "--lmp", os.path.join(here, "stub_lmp.py"), "--poll", "0.05"]
+        out = subprocess.run(cmd2, env=env0, capture_output=True, text=True, timeout=60)
+        print(out.stdout, out.stderr)
+        assert out.returncode == 0
+        with open(os.path.join(d, "sw2", "sweep.csv")) as fh:
+            rows = list(csv.DictReader(fh))
+        got = [(r["phi"], r["mu"], r["u0"], r["N"], r["conv"], r["aI"], r["run"]) for r in rows]
+        assert got == [("0.54", "0.5", "3.0", "600", "authors", "3.0", "runs/impact_N600_phi0.54_mu0.5_u3_authors"),
+                       ("0.5", "1.0", "3.0", "300", "physical", "1.5", "runs/impact_N300_phi0.5_mu1_u3_aI1.5")], got
+        assert [r["rebound"] for r in rows] == ["yes", "yes"]          # planted: mu >= 0.5
+        with open(pts, "w") as fh:
+            fh.write("phi,friction\n0.54,1\n")
+        out = subprocess.run(cmd2, env=env0, capture_output=True, text=True)
+        assert out.returncode != 0 and "unknown column(s) friction" in out.stderr, out.stderr
         # bad input: an unknown convention is refused before anything runs
         out = subprocess.run(cmd + ["--conv", "lbm"], env=env, capture_output=True, text=True)
         assert out.returncode != 0 and "conv must be" in out.stderr, out.stderr
