@@ -7,7 +7,10 @@ Inputs: in.impact time series. (a) F^I_z/F0: total (solid; suspension + walls, t
 weight excluded), contact + lubrication + repulsion F_c = total - hydrodynamic (dashed), and
 hydrodynamic F_h (dot-dashed); up > 0. (b) the total force on the bottom wall, down > 0 (solid),
 and its grain-contact part (dotted). Extra columns of a run (e.g. a force split compute's parts)
-are drawn in (a) with --extra col,col (already in F0). t = 0 at impact (a_I: --aI or the dump).
+are drawn in (a) with --extra col,col (already in F0). When the run wrote <stem>_split.dat
+(compute force/split), its parts are drawn too, thin: on the impactor contact, lubrication,
+repulsion, hydrodynamic; on the bottom wall the grains' contact, lubrication, repulsion
+(--no-split: not). t = 0 at impact (a_I: --aI or the dump).
 Prints per run the peak of each part after impact and the impulse J over 0.1 tau.
 """
 import argparse
@@ -27,6 +30,7 @@ def main(argv=None):
     ap.add_argument("--labels", help="comma-separated legend labels (default: file names)")
     ap.add_argument("--extra", default="", help="more force columns (in F0) for panel (a)")
     ap.add_argument("--tmax", type=float, default=None, help="last t/tau drawn")
+    ap.add_argument("--no-split", action="store_true", help="ignore <stem>_split.dat")
     ap.add_argument("-o", "--out", default="fig3.png", help="figure (png, pdf, svg)")
     a = ap.parse_args(argv)
     extra = [c for c in a.extra.split(",") if c]
@@ -41,11 +45,19 @@ def main(argv=None):
             d = la.read_series(f, NEED + tuple(extra))
             aI = la.impactor_radius(f, aI)
             k = la.impact_index(d, aI)
-            sm = la.summary(d, aI)
+            sm = la.summary(d, aI, split=None if a.no_split else la.side_series(f, "split"))
             print(f"{f}: peak F_tot {sm['peak_Ftot_F0']:.5g}, F_c {sm['peak_Fc_F0']:.5g}, "
                   f"F_h {sm['peak_Fh_F0']:.5g}, bottom wall {sm['peak_Fbot_F0']:.5g} "
-                  f"(grains {sm['peak_Fbot_grains_F0']:.5g}) F0; J = {sm['impulse_F0tau']:.5g} F0 tau")
-            runs.append({c: d[c][k:] for c in NEED + tuple(extra)} | {"t": d["v_t"][k:] - d["v_t"][k]})
+                  f"(grains {sm['peak_Fbot_grains_F0']:.5g}) F0; J = {sm['impulse_F0tau']:.5g} F0 tau; "
+                  f"split: contact {sm['peak_Fcon_F0']:.5g}, lubrication {sm['peak_Flub_F0']:.5g}, "
+                  f"repulsion {sm['peak_Frep_F0']:.5g} F0")
+            r = {c: d[c][k:] for c in NEED + tuple(extra)} | {"t": d["v_t"][k:] - d["v_t"][k]}
+            sp = None if a.no_split else la.side_series(f, "split")
+            if sp is not None:
+                sp = la.after(sp, d["v_t"][k])
+                r["split"] = {c: sp[c] for c in list(la.SPLIT_IMPACTOR) + list(la.SPLIT_BOTTOM) if c in sp}
+                r["split_t"] = sp["v_t"] - d["v_t"][k]
+            runs.append(r)
     except ValueError as e:
         sys.exit(f"fig3_forces: {e}")
     plt = la.pyplot()
@@ -60,6 +72,17 @@ def main(argv=None):
             ax[0].plot(t, r[c][keep], ls=ls, color=col, label=f"{lab}: {c}")
         ax[1].plot(t, -r["v_Fbot"][keep], "-", color=col, label=f"{lab}: total")
         ax[1].plot(t, -r["v_Fbotp"][keep], ":", color=col, label=f"{lab}: grain contacts")
+        if "split" in r:     # the parts of compute force/split, thin
+            ts = r["split_t"]
+            ks = ts <= a.tmax if a.tmax is not None else slice(None)
+            for j2, (c, part) in enumerate(la.SPLIT_IMPACTOR.items()):
+                if c in r["split"]:
+                    ax[0].plot(ts[ks], r["split"][c][ks], lw=0.8, color=f"C{(j + 1 + j2) % 10}",
+                               label=f"{lab}: {part} (split)")
+            for j2, (c, part) in enumerate(la.SPLIT_BOTTOM.items()):
+                if c in r["split"]:
+                    ax[1].plot(ts[ks], -r["split"][c][ks], lw=0.8, color=f"C{(j + 1 + j2) % 10}",
+                               label=f"{lab}: grains, {part} (split)")
     ax[0].set_ylabel(r"$F^I_z/F_0$ (up > 0)")
     ax[1].set_ylabel(r"bottom-wall force $/F_0$ (down > 0)")
     for x in ax:

@@ -38,8 +38,18 @@ REBOUND_THRESHOLD = 0.05
 IMPULSE_WINDOW = 0.1
 # in.impact's columns; the figure tools need a subset each.
 SERIES_COLUMNS = ("v_t", "v_zI", "v_uz", "v_Ftot", "v_Fc", "v_Fh", "v_Fbot", "v_Fbotp")
-# Persistence (TP0/N) columns a run may carry (compute contact/persistence, vector [2]).
-TP0N_COLUMNS = ("v_TP0N", "v_tp0n", "c_persist[2]", "c_tp[2]")
+# Side files in.impact writes next to <out>.dat (same sampling, column v_t = t/tau):
+# <out>_split.dat, compute force/split in F0: on the impactor contact (normal + tangential),
+# lubrication, repulsion, hydrodynamic (up > 0); the grains' force on the bottom wall by part
+# (down reads negative, like v_Fbotp);
+SPLIT_IMPACTOR = {"v_Fcs": "contact", "v_Flub": "lubrication", "v_Frep": "repulsion", "v_Fhs": "hydrodynamic"}
+SPLIT_BOTTOM = {"v_Fbc": "contact", "v_Fbl": "lubrication", "v_Fbr": "repulsion"}
+# peaks of the parts: impactor up > 0, bottom-wall load down > 0 (hydrodynamic: peak_Fh_F0)
+SPLIT_PEAKS = {"peak_Fcon_F0": ("v_Fcs", 1), "peak_Flub_F0": ("v_Flub", 1), "peak_Frep_F0": ("v_Frep", 1),
+               "peak_Fbot_con_F0": ("v_Fbc", -1), "peak_Fbot_lub_F0": ("v_Fbl", -1),
+               "peak_Fbot_rep_F0": ("v_Fbr", -1)}
+# <out>_persistence.dat, compute contact/persistence: TP0/N is its vector element [2].
+TP0N_COLUMNS = ("c_pers[2]", "v_TP0N")
 # Impactor radius of the paper's sizes (Appendix B: W = 8 a_I fixed by N).
 PAPER_AI = {300: 2.25, 600: 3.0, 1200: 3.75, 2000: 4.5}
 RHO_I = 4.0                   # impactor density / rho_f (in.impact)
@@ -88,6 +98,12 @@ def impactor_radius(dat_path, given=None):
     raise ValueError(f"{dump}: no type-3 atom (impactor); give --aI")
 
 
+def side_series(dat_path, kind):
+    """<stem>_<kind>.dat next to a time series (kind 'split' or 'persistence'), or None."""
+    f = os.path.splitext(dat_path)[0] + f"_{kind}.dat"
+    return read_series(f, ("v_t",)) if os.path.isfile(f) else None
+
+
 def n_from_name(path):
     """N from a run name like impact_N300_phi0.54_... (run.sh, lbfs_sweep.py), else None."""
     m = re.search(r"_N(\d+)_", os.path.basename(path))
@@ -129,16 +145,15 @@ def impulse(t, F, t0=0.0, window=IMPULSE_WINDOW):
     return float(np.sum(0.5 * (ff[1:] + ff[:-1]) * np.diff(tt)))
 
 
-def tp0n_column(d, name=None):
-    if name:
-        if name not in d:
-            raise ValueError(f"no column '{name}' (have: {', '.join(d)})")
-        return name
-    return next((c for c in TP0N_COLUMNS if c in d), None)
+def after(side, t0):
+    """Rows of a side series from the impact time t0 (t/tau) on."""
+    keep = side["v_t"] >= t0 - 1e-9
+    return {c: v[keep] for c, v in side.items()}
 
 
-def summary(d, aI, threshold=REBOUND_THRESHOLD, window=IMPULSE_WINDOW, tp0n=None):
-    """The sweep's per-run numbers (paper units), from the impact on."""
+def summary(d, aI, threshold=REBOUND_THRESHOLD, window=IMPULSE_WINDOW, split=None, pers=None):
+    """The sweep's per-run numbers (paper units), from the impact on; split/pers: the side
+    series (force by part, persistence) when the run wrote them."""
     k = impact_index(d, aI)
     t, h, uz = since_impact(d, aI)
     yes, umax = rebound(uz, threshold)
@@ -160,8 +175,13 @@ def summary(d, aI, threshold=REBOUND_THRESHOLD, window=IMPULSE_WINDOW, tp0n=None
         s["impulse_F0tau"] = impulse(t, d["v_Ftot"][k:], 0.0, window)
     except ValueError:
         s["impulse_F0tau"] = float("nan")   # run shorter than the window
-    c = tp0n_column(d, tp0n)
-    s["peak_TP0_per_N"] = float(np.max(d[c][k:])) if c else float("nan")
+    nan = float("nan")
+    sp = after(split, d["v_t"][k]) if split is not None else {}
+    for name, (c, sign) in SPLIT_PEAKS.items():
+        s[name] = float(np.max(sign * sp[c])) if len(sp.get(c, [])) else nan
+    ps = after(pers, d["v_t"][k]) if pers is not None else {}
+    c = next((c for c in TP0N_COLUMNS if c in ps), None)
+    s["peak_TP0_per_N"] = float(np.max(ps[c])) if c and len(ps[c]) else nan
     return s
 
 

@@ -9,7 +9,8 @@ Points: the product of the lists, or the rows of --points (CSV with a header nam
 phi, mu, u0, N, conv, aI; missing columns take the command line's first value). a_I defaults to
 the paper's value for N (300: 2.25, 600: 3, 1200: 3.75, 2000: 4.5), else --aI.
 Each run is run.sh's two steps (examples/impact/in.pack, once per (N, phi, a_I), then
-in.impact through build/plugin/lmp_lbfs, `-var conv`), in <out>/runs/<name>/ with its log.
+in.impact through build/plugin/lmp_lbfs, `-var conv`, `-var model` from --model), in
+<out>/runs/<name>/ with its log.
 Runs go in parallel within the core budget: --cores / (--np MPI ranks x --threads OpenMP
 threads) at a time. Progress and an estimate of the time left are printed as runs finish.
 Resume: a run with <out>/runs/<name>/done.json for the same steps is skipped; an interrupted
@@ -17,8 +18,9 @@ Resume: a run with <out>/runs/<name>/done.json for the same steps is skipped; an
 run) has one row per point: the inputs, status, and, from the run's time series
 (tools/lbfs_analysis.py; paper units): rebound yes/no (u_z > --threshold u* after impact, the
 threshold in its own column), maximum penetration, peak forces by part (total, contact,
-hydrodynamic, bottom wall and its grain part), impulse J over 0.1 tau, peak TP0/N (when the
-series has a persistence column, else empty), wall time.
+hydrodynamic, bottom wall and its grain part; from <name>_split.dat, when written, contact,
+lubrication, repulsion on the impactor and on the bottom wall), impulse J over 0.1 tau, peak
+TP0/N (from <name>_persistence.dat, c_pers[2], when written; else empty), wall time.
 """
 import argparse
 import csv
@@ -37,9 +39,10 @@ TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLE = os.path.join(TOP, "examples", "impact")
 INPUTS = ("phi", "mu", "u0", "N", "conv", "aI")
 RESULTS = ("rebound", "rebound_threshold_ustar", "max_uz_after_impact_ustar", "max_penetration_amin",
-           "t_max_penetration_tau", "peak_Ftot_F0", "peak_Fc_F0", "peak_Fh_F0", "peak_Fbot_F0",
-           "peak_Fbot_grains_F0", "impulse_F0tau", "peak_TP0_per_N")
-COLUMNS = INPUTS + ("steps", "status") + RESULTS + ("impulse_window_tau", "wall_s", "ranks", "threads", "run")
+           "t_max_penetration_tau", "peak_Ftot_F0", "peak_Fc_F0", "peak_Fh_F0", "peak_Fcon_F0",
+           "peak_Flub_F0", "peak_Frep_F0", "peak_Fbot_F0", "peak_Fbot_grains_F0", "peak_Fbot_con_F0",
+           "peak_Fbot_lub_F0", "peak_Fbot_rep_F0", "impulse_F0tau", "peak_TP0_per_N")
+COLUMNS = INPUTS + ("model", "steps", "status") + RESULTS + ("impulse_window_tau", "wall_s", "ranks", "threads", "run")
 
 
 def g(x):
@@ -74,6 +77,7 @@ def points_from(a):
             p["aI"] = la.PAPER_AI[p["N"]]
         else:
             raise ValueError(f"N = {p['N']} is not one of the paper's sizes {sorted(la.PAPER_AI)}: give --aI")
+        p["model"] = a.model
         pts.append(p)
     names = [run_name(p) for p in pts]
     if len(set(names)) != len(names):
@@ -85,7 +89,8 @@ def run_name(p):
     n = f"impact_N{p['N']}_phi{g(p['phi'])}_mu{g(p['mu'])}_u{g(p['u0'])}"
     if p["N"] not in la.PAPER_AI or la.PAPER_AI[p["N"]] != p["aI"]:
         n += f"_aI{g(p['aI'])}"
-    return n if p["conv"] == "physical" else n + "_" + p["conv"]
+    n = n if p["conv"] == "physical" else n + "_" + p["conv"]
+    return n if p["model"] == "authors" else n + "_" + p["model"]     # as run.sh names runs
 
 
 def pack_name(p):
@@ -126,7 +131,8 @@ class Sweep:
                 "-var", "lbfs_plugin", self.plugin, "-var", "potdir", os.path.join(TOP, "potentials"),
                 "-var", "pack", os.path.join(self.out, "packs", pack_name(p)), "-var", "mu", g(p["mu"]),
                 "-var", "u0", g(p["u0"]), "-var", "aI", g(p["aI"]), "-var", "steps", str(self.a.steps),
-                "-var", "conv", p["conv"], "-var", "out", run_name(p), "-var", "image", "0"]
+                "-var", "conv", p["conv"], "-var", "model", p["model"], "-var", "out", run_name(p),
+                "-var", "image", "0"]
         return cmd, self.rundir(p), self.a.np * self.a.threads
 
     def start(self, kind, p):
@@ -225,8 +231,9 @@ class Sweep:
         r.update(status="done", wall_s=d["wall_s"], ranks=d["ranks"], threads=d["threads"],
                  impulse_window_tau=la.IMPULSE_WINDOW)
         try:
-            s = la.summary(la.read_series(os.path.join(self.rundir(p), run_name(p) + ".dat")), p["aI"],
-                           self.a.threshold)
+            dat = os.path.join(self.rundir(p), run_name(p) + ".dat")
+            s = la.summary(la.read_series(dat), p["aI"], self.a.threshold,
+                           split=la.side_series(dat, "split"), pers=la.side_series(dat, "persistence"))
             r.update({k: ("" if isinstance(v, float) and v != v else v) for k, v in s.items()})
         except ValueError as e:
             r["status"] = f"done, analysis failed: {e}"
@@ -250,6 +257,8 @@ def main(argv=None):
     ap.add_argument("--N", default="300", help="grain numbers")
     ap.add_argument("--conv", default="physical", help="physical and/or authors")
     ap.add_argument("--aI", default="", help="impactor radius/a_min (default: the paper's for N)")
+    ap.add_argument("--model", default="authors", choices=("authors", "consistent"),
+                    help="suspension model of in.impact, for the whole sweep (authors)")
     ap.add_argument("--points", help="CSV of points instead of the product of the lists")
     ap.add_argument("--steps", type=int, default=2000, help="MD steps after release (2000)")
     ap.add_argument("--cores", type=int, default=os.cpu_count() or 1, help="core budget")

@@ -2,7 +2,7 @@
 """A stand-in for lmp_lbfs in the sweep-driver test: takes the same command line
 (-in in.pack|in.impact, -var k v ...), sleeps STUB_SLEEP s, and writes what LAMMPS would: the
 packing file, or an in.impact time series <out>.dat with a planted outcome (rebound when
-mu >= 0.5; maximum penetration 1 + phi a_min). Appends "start|finish <out> <pid>" lines to
+mu >= 0.5; maximum penetration 1 + phi a_min) and its force-split and persistence side files. Appends "start|finish <out> <pid>" lines to
 STUB_LOG so the test can count what ran."""
 import math
 import os
@@ -43,4 +43,15 @@ else:
                 h, u = hmax * (1 - math.exp(-t * u0 / hmax)), -u0 * math.exp(-t * u0 / hmax)
             F = 100 * mu + 50
             fh.write(f"{5 * (k + 5)} {t} {aI - h} {u} {F} {F - 10} 10 {-3 * F} {-F} 1\n")
+    # the side files of compute force/split and contact/persistence; TP0/N is 99 before the
+    # impact (must be ignored) and 0.01 (1 + mu) after
+    with open(var["out"] + "_split.dat", "w") as fh:
+        fh.write("# stub\n# TimeStep v_t v_Fcs v_Flub v_Frep v_Fhs v_Fbc v_Fbl v_Fbr\n")
+        for k in range(-5, 400):
+            fh.write(f"{5 * (k + 5)} {k * dt} {F - 20} 7 3 10 {-F} -2 -1\n")
+    with open(var["out"] + "_persistence.dat", "w") as fh:
+        fh.write("# stub\n# TimeStep v_t c_pers[1] c_pers[2] c_pers[3] c_pers[4] c_pers[5] v_Fcs\n")
+        for k in range(-5, 400):
+            tp = 99 if k < 0 else 0.01 * (1 + mu) * (1 + math.sin(k / 30))
+            fh.write(f"{5 * (k + 5)} {k * dt} {tp * 300} {tp} 1 1 1 {F - 20}\n")
 note("finish")

@@ -6,7 +6,8 @@ Series: falling at -4.26 u* until impact (z_I = a_I at t0), then u_z = -4.26 cos
 sampled h, so the tolerance is the change of h over one sample near the extremum, ~1e-4),
 an upward speed of +4.26 u* later (rebound). A second run moves at u_z = -4.26 exp(-t/0.1),
 never upwards: no rebound. Forces: peaks planted at known values (total 700, contact 500,
-hydrodynamic 250, bottom wall -2000 with -300 from the grains) must be printed as such. a_I is
+hydrodynamic 250, bottom wall -2000 with -300 from the grains; in the side file <stem>_split.dat
+of compute force/split contact 400, lubrication 60, repulsion 40) must be printed as such. a_I is
 read from a dump next to the series (type-3 radius 2.25). Bad inputs: an empty file and a series
 without the force columns must be refused with their names in the message.
 """
@@ -41,6 +42,11 @@ def series(path, u_after):
     bump = np.exp(-((ta - 0.2) / 0.05) ** 2) * (t >= 0)
     write_series(path, t, zI, uz, v_Ftot=700 * bump, v_Fc=500 * bump, v_Fh=250 * bump,
                  v_Fbot=-2000 * bump, v_Fbotp=-300 * bump)
+    with open(os.path.splitext(path)[0] + "_split.dat", "w") as fh:   # compute force/split
+        fh.write("# TimeStep v_t v_Fcs v_Flub v_Frep v_Fhs v_Fbc v_Fbl v_Fbr\n")
+        for k in range(len(t)):
+            b = bump[k]
+            fh.write(f"{5 * k} {t[k]} {400 * b} {60 * b} {40 * b} {250 * b} {-280 * b} {-15 * b} {-5 * b}\n")
     with open(os.path.splitext(path)[0] + ".dump", "w") as fh:
         fh.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n"
                  "0 18\n0 18\n0 20\nITEM: ATOMS id type radius x y z\n"
@@ -67,6 +73,11 @@ def main():
         # the bump's peak at t = 0.2 falls between samples: 1 - exp(-(DT/2/0.05)^2) < 5e-3
         for g, want in zip(got, (700, 500, 250, 2000, 300)):
             assert abs(g / want - 1) < 5e-3, (got, want)
+        m = re.search(r"split: contact (\S+), lubrication (\S+), repulsion (\S+) F0", out.stdout)
+        for g, want in zip(m.groups(), (400, 60, 40)):
+            assert abs(float(g) / want - 1) < 5e-3, (m.groups(), want)
+        out = run("fig3_forces.py", f1, "--no-split", "-o", os.path.join(d, "fig3n.png"))
+        assert out.returncode == 0 and "split: contact nan" in out.stdout, out.stdout
         empty = os.path.join(d, "empty.dat")
         open(empty, "w").close()
         out = run("fig2_trajectories.py", empty, "--aI", "2.25")

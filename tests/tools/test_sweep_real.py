@@ -7,7 +7,8 @@ impulse window), ~3 s each; one run at a time (the machine is shared). The sweep
 driver starts only the runs not done; the CSV has the 4 points, all done; for every row the
 maximum penetration and the rebound flag agree with a direct reading of the run's time series
 here (max of a_I - z_I after the first sample with z_I <= a_I; max u_z after it > 0.05) to
-1e-12; and the series of one point is bitwise the series of the same point run by hand with
+1e-12, and so do the peak TP0/N and lubrication force after impact from the side files
+(<name>_persistence.dat, <name>_split.dat); and the series of one point is bitwise the series of the same point run by hand with
 examples/impact/run.sh's variables (the driver passes mu, u0, a_I, steps, conv, pack).
 """
 import csv
@@ -76,6 +77,14 @@ def main():
             reb = "yes" if np.max(s["v_uz"][k:]) > 0.05 else "no"
             assert abs(float(r["max_penetration_amin"]) - hmax) <= 1e-12 * hmax and r["rebound"] == reb, r
             assert float(r["wall_s"]) > 0 and r["impulse_F0tau"] != "", r
+            # the side files of the main example: TP0/N and the split parts, read here directly
+            base = os.path.join(out, r["run"], os.path.basename(r["run"]))
+            ps = series(base + "_persistence.dat")
+            tp = float(np.max(ps["c_pers[2]"][ps["v_t"] >= s["v_t"][k] - 1e-9]))
+            assert abs(float(r["peak_TP0_per_N"]) - tp) <= 1e-12 * max(tp, 1e-300), (r, tp)
+            sp = series(base + "_split.dat")
+            lub = float(np.max(sp["v_Flub"][sp["v_t"] >= s["v_t"][k] - 1e-9]))
+            assert abs(float(r["peak_Flub_F0"]) - lub) <= 1e-12 * abs(lub), (r, lub)
 
         # the same point by hand
         row = next(r for r in rows if float(r["phi"]) == 0.54 and float(r["mu"]) == 0)

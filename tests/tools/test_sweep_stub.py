@@ -8,7 +8,9 @@ starts exactly the points not done after the interruption, once each (a run that
 after the signal but before it was recorded counts as not done), and makes a packing once per phi; the final CSV has all four rows done, with the planted rebound
 (yes for mu = 1, no for mu = 0), the threshold stated, the planted maximum penetration
 (1 + phi, to one sample's change of h near the deepest point, 2e-3), the planted peak forces,
-and J = 0.1 x the constant force; a third invocation runs nothing. Points from a CSV file
+J = 0.1 x the constant force, the peaks of the force-split parts and the peak TP0/N after
+impact (a larger value before impact must not count; the sampled sine peaks within 1e-4 of its
+maximum); a third invocation runs nothing. Points from a CSV file
 keep their inputs (a_I from N or the file, the convention) in the rows and the run names.
 """
 import csv
@@ -93,8 +95,12 @@ def main():
             assert float(r["peak_Ftot_F0"]) == F and float(r["peak_Fc_F0"]) == F - 10, r
             assert float(r["peak_Fbot_F0"]) == 3 * F and float(r["peak_Fbot_grains_F0"]) == F, r
             assert abs(float(r["impulse_F0tau"]) - 0.1 * F) < 1e-9 * F, r
-            assert r["peak_TP0_per_N"] == "" and float(r["wall_s"]) >= 1.5, r
-            assert r["N"] == "300" and r["conv"] == "physical" and r["steps"] == "100", r
+            assert float(r["wall_s"]) >= 1.5, r
+            # side files: split parts by their signs, TP0/N after impact only (max 2 x 0.01 (1 + mu))
+            assert (float(r["peak_Fcon_F0"]), float(r["peak_Flub_F0"]), float(r["peak_Frep_F0"])) == (F - 20, 7, 3), r
+            assert (float(r["peak_Fbot_con_F0"]), float(r["peak_Fbot_lub_F0"]), float(r["peak_Fbot_rep_F0"])) == (F, 2, 1), r
+            assert abs(float(r["peak_TP0_per_N"]) - 0.02 * (1 + mu)) < 1e-4 * 0.02 * (1 + mu), r
+            assert r["N"] == "300" and r["conv"] == "physical" and r["model"] == "authors" and r["steps"] == "100", r
 
         n_before = len(lines(log))
         out = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=60)
