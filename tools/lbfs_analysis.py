@@ -8,8 +8,8 @@ Units (the paper's; code units a_min = rho_f = g = 1, LAMMPS `units lj`):
   stress sigma0 = F0/a_min^2.  Since g = a_min/(2 tau^2):  F0 = m0 a_min / (2 tau^2).
 The time series `<out>.dat` is already in these units: v_t = t/tau, v_zI = z_I/a_min (centre
 height above the initial free surface), v_uz = u_z/u* (up > 0), forces /F0 (impactor: up > 0,
-its weight excluded; bottom wall v_Fbot, v_Fbotp: the force on the impactor's convention, so a
-grain pile pushing the wall down reads negative).
+its weight excluded; bottom wall v_Fbot, v_Fbotp: the z component of the force on the wall, so
+grains pushing it down read negative; the tools report the load, -min, as positive).
 """
 import glob
 import math
@@ -22,13 +22,12 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from lbfs_timeseries import read_ave_time  # noqa: E402
 
+# The units in code units, to convert raw LAMMPS output (the .dat series is converted already).
 TAU = math.sqrt(0.5)          # code time per tau
 USTAR = math.sqrt(2.0)        # code velocity per u*
 M0 = 4.0 / 3.0 * math.pi      # code mass per m0
 F0 = M0 * 1.0                 # m0 g, g = 1
 SIGMA0 = F0                   # F0 / a_min^2
-G_IN_PAPER_UNITS = 0.5        # g in a_min/tau^2
-F0_IN_M0_AMIN_PER_TAU2 = 0.5  # F0 = 0.5 m0 a_min / tau^2
 
 # A rebound is an upward impactor speed after impact larger than this (in u*): it keeps a
 # numerical jitter of the resting impactor from counting; the README's weakest rebound at
@@ -93,6 +92,8 @@ def impactor_radius(dat_path, given=None):
         it, ir = names.index("type"), names.index("radius")
         for _ in range(n):
             v = fh.readline().split()
+            if len(v) <= max(it, ir):
+                break                      # truncated snapshot
             if int(v[it]) == 3:
                 return float(v[ir])
     raise ValueError(f"{dump}: no type-3 atom (impactor); give --aI")
@@ -119,7 +120,8 @@ def impact_index(d, aI):
 
 
 def since_impact(d, aI):
-    """(t - t_impact, h = a_I - z_I penetration, u_z) from the impact on; h = 0 at impact."""
+    """(t - t_impact, h = a_I - z_I penetration, u_z) from the impact on (h >= 0, within one
+    sample's travel of 0 at the first sample)."""
     k = impact_index(d, aI)
     return d["v_t"][k:] - d["v_t"][k], aI - d["v_zI"][k:], d["v_uz"][k:]
 
