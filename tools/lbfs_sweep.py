@@ -119,9 +119,10 @@ class Sweep:
 
     def command(self, kind, p):
         if kind == "pack":
-            return [self.lmp, "-in", os.path.join(EXAMPLE, "in.pack"), "-log", "log.pack", "-screen", "none",
+            # packs share a folder and may run at the same time: one log per pack
+            return [self.lmp, "-in", os.path.join(EXAMPLE, "in.pack"), "-log", f"log.{pack_name(p)}", "-screen", "none",
                     "-var", "N", str(p["N"]), "-var", "phi", g(p["phi"]), "-var", "aI", g(p["aI"]),
-                    "-var", "out", pack_name(p)], os.path.join(self.out, "packs"), 1
+                    "-var", "out", pack_name(p) + ".part"], os.path.join(self.out, "packs"), 1
         cmd = [self.lmp]
         if self.a.np > 1:
             cmd = ["mpirun", "--oversubscribe", "-np", str(self.a.np)] + cmd
@@ -138,7 +139,7 @@ class Sweep:
     def start(self, kind, p):
         cmd, cwd, _ = self.command(kind, p)
         os.makedirs(cwd, exist_ok=True)
-        log = open(os.path.join(cwd, f"{kind}.out"), "w")
+        log = open(os.path.join(cwd, f"{pack_name(p)}.out" if kind == "pack" else "impact.out"), "w")
         env = dict(os.environ, OMP_NUM_THREADS=str(self.a.threads if kind == "impact" else 1))
         # own session: a Ctrl-C reaches the driver only, which then stops its runs itself
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, env=env,
@@ -185,7 +186,11 @@ class Sweep:
         failed = []
 
         def pack_done(kind, p, rc, wall, left):
-            ok = rc == 0 and os.path.isfile(os.path.join(self.out, "packs", pack_name(p)))
+            # written as .part and renamed: an interrupted write_data leaves no usable packing
+            part = os.path.join(self.out, "packs", pack_name(p) + ".part")
+            ok = rc == 0 and os.path.isfile(part)
+            if ok:
+                os.replace(part, part[:-5])
             print(f"  pack {pack_name(p)}: {'ok' if ok else f'FAILED (rc {rc})'} in {wall:.0f} s", flush=True)
             if not ok:
                 failed.append(pack_name(p))

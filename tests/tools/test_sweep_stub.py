@@ -83,7 +83,9 @@ def main():
                         for r in rows if r["status"] != "done")
         assert rerun == undone, (rerun, undone)     # exactly the unfinished points, once each
         packs = [l[1] for l in allog if l[0] == "finish" and l[1].startswith("pack")]
-        assert sorted(packs) == sorted(["pack_N300_phi0.5_aI2.25.data", "pack_N300_phi0.54_aI2.25.data"]), packs
+        want = sorted(["pack_N300_phi0.5_aI2.25.data", "pack_N300_phi0.54_aI2.25.data"])
+        assert sorted(packs) == [w + ".part" for w in want], packs     # written aside, then renamed
+        assert sorted(f for f in os.listdir(os.path.join(d, "sw", "packs")) if f.endswith((".data", ".part"))) == want
         with open(os.path.join(d, "sw", "sweep.csv")) as fh:
             rows = list(csv.DictReader(fh))
         assert [r["status"] for r in rows] == ["done"] * 4
