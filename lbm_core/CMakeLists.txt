@@ -2,7 +2,8 @@
 add_library(lbm_core STATIC
   block.cpp
   halo_exchange.cpp
-  kernels.cpp
+  kernels_dispatch.cpp
+  simd.cpp
   fluid.cpp
   stepper_common.cpp
   liquid_stepper.cpp
@@ -12,6 +13,8 @@ add_library(lbm_core STATIC
   particles_moving_spheres.cpp
   particles_direct_forcing.cpp
 )
+# the stream-collide kernels, once per SIMD level (lbm_core/simd.h)
+lbfs_simd_copies(lbm_core kernels.cpp)
 set_target_properties(lbm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lbm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(lbm_core PUBLIC cxx_std_17)
@@ -20,9 +23,6 @@ target_compile_definitions(lbm_core PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen MPI::MPI_C PRIVATE lbfs_warnings)
 # The stream-collide kernel is memory bound; -O3 lets GCC vectorise the fused row loop.
 target_compile_options(lbm_core PRIVATE $<$<CONFIG:Release>:-O3>)
-# No FMA contraction: the SIMD fast path, its padded tail and the general per-link path must
-# round identically, or results would depend on how rows are split into sub-domains.
-target_compile_options(lbm_core PRIVATE -ffp-contract=off)
-if(LBFS_NATIVE)
-  target_compile_options(lbm_core PRIVATE -march=native)
-endif()
+# -ffp-contract=off (the project's flags, top-level CMakeLists.txt) matters here: the SIMD fast
+# path, its padded tail and the general per-link path must round identically, or results would
+# depend on how rows are split into sub-domains, and on the SIMD level.

@@ -1,4 +1,8 @@
-#include "kernels.h"
+// Compiled once per SIMD level (lbm_core/simd.h): everything below the includes is this
+// copy's, in namespace lbfs::LBFS_SIMD_NS; kernels_dispatch.cpp calls the copy of the level
+// chosen at run time.
+#include "kernels_simd.h"
+#include "simd.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -8,20 +12,11 @@
 #include <cmath>
 #include <vector>
 
+LBFS_SIMD_TARGET_BEGIN
 namespace lbfs {
+namespace LBFS_SIMD_NS {
 
 using namespace d3q19;
-
-void KernelStats::add(const KernelStats &o)
-{
-  liquid_mass += o.liquid_mass;
-  interface_mass += o.interface_mass;
-  umax2 = std::max(umax2, o.umax2);
-  n_interface += o.n_interface;
-  for (int k = 0; k < 18; ++k) face_force[k] += o.face_force[k];
-  for (int k = 0; k < 3; ++k) obstacle_force[k] += o.obstacle_force[k];
-  non_finite = non_finite || o.non_finite;
-}
 
 namespace {
 
@@ -57,9 +52,9 @@ inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, 
   f[0] = rho - others;
 }
 
-#if defined(__AVX512F__)
+#if LBFS_SIMD_LEVEL >= 2
 constexpr int kW8 = 8;
-#elif defined(__AVX__)
+#elif LBFS_SIMD_LEVEL >= 1
 constexpr int kW8 = 4;
 #else
 constexpr int kW8 = 2;    // SSE2: 16 registers; wider vectors would spill the 19 PDFs
@@ -70,9 +65,9 @@ typedef double V __attribute__((vector_size(kW8 * sizeof(double))));
 // write-allocate read of the destination line (456 -> 304 B of traffic per update).
 inline void stream_store(double *p, const V &v)
 {
-#if defined(__AVX512F__)
+#if LBFS_SIMD_LEVEL >= 2
   _mm512_stream_pd(p, reinterpret_cast<const __m512d &>(v));
-#elif defined(__AVX__)
+#elif LBFS_SIMD_LEVEL >= 1
   _mm256_stream_pd(p, reinterpret_cast<const __m256d &>(v));
 #elif defined(__SSE2__)
   _mm_stream_pd(p, reinterpret_cast<const __m128d &>(v));
@@ -932,4 +927,10 @@ void mark_interface_neighbourhood(Block &b, const unsigned char *active_rows)
     }
 }
 
+extern const KernelTable kernel_table;
+const KernelTable kernel_table = {&stream_collide, &pair_step_applies, &stream_collide_pair,
+                                  &mark_interface_neighbourhood};
+
+}    // namespace LBFS_SIMD_NS
 }    // namespace lbfs
+LBFS_SIMD_TARGET_END

@@ -40,20 +40,17 @@ file(GLOB LBFS_STYLE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/pair
 add_library(lbfsplugin MODULE lbfs_plugin.cpp lbfs_registry.cpp lbfs_info.cpp
                               ${LBFS_STYLE_SOURCES})
 set_target_properties(lbfsplugin PROPERTIES PREFIX "" OUTPUT_NAME lbfsplugin)
-# The pair style's blocked loop (sus::evaluate_block) is written for the auto-vectoriser:
-# -fno-math-errno lets sqrt become one instruction (it changes no value), -ffp-contract=off
-# keeps every lane, the scalar epilogue and the scalar contact path rounding alike (no FMA
-# contraction, as without -march=native), and with LBFS_NATIVE the loop gets AVX-512.
-# lbfs_pair_simd carries these flags to the kernel tests too.
-add_library(lbfs_pair_simd INTERFACE)
-target_compile_options(lbfs_pair_simd INTERFACE -fno-math-errno -ffp-contract=off
-                       $<$<BOOL:${LBFS_NATIVE}>:-march=native>)
-set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/pair_granular_suspension.cpp"
-                            PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-ffp-contract=off;$<$<BOOL:${LBFS_NATIVE}>:-march=native>")
+# The pair style's block kernel (suspension_block_simd.h), written for the auto-vectoriser,
+# compiled once per SIMD level and chosen at run time (lbm_core/simd.h); the kernel tests
+# link it too.
+add_library(lbfs_suspension_block STATIC suspension_block_dispatch.cpp)
+lbfs_simd_copies(lbfs_suspension_block suspension_block_kernels.cpp)
+target_include_directories(lbfs_suspension_block PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(lbfs_suspension_block PUBLIC lbm_core PRIVATE lbfs_warnings)
 target_include_directories(lbfsplugin PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                               "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(lbfsplugin PRIVATE lbfs_lammps lbfs_warnings OpenMP::OpenMP_CXX)
+target_link_libraries(lbfsplugin PRIVATE lbfs_lammps lbfs_warnings OpenMP::OpenMP_CXX
+                                         lbfs_suspension_block)
 if(TARGET lbm_core)
   target_link_libraries(lbfsplugin PRIVATE lbm_core)
   # LAMMPS-side helpers that need lbm_core (fix lb/freesurface's halo exchange, ...).

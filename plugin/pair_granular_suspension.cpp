@@ -2,6 +2,8 @@
 
 #include "pair_granular_suspension.h"
 
+#include "suspension_block.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -983,6 +985,8 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   const sus::PairConstants *const cst = consts.data();
   const int ntp = ntp1;
 
+  // the block kernel of the SIMD level chosen at run time (suspension_block.h)
+  const sus::BlockKernels &kernel = sus::block_kernels();
   if (!block) block.reset(new sus::PairBlock);
   sus::PairBlock &b = *block;
   constexpr int B = sus::PairBlock::kSize;
@@ -1000,7 +1004,7 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
   // made the loop around it keep its invariants on the stack (measured with the former
   // distance pass there).
   auto flush = [&](const int n, const int cls) LBFS_NOINLINE {
-    sus::evaluate_block<sus::VecMath>(cst[cls], at, b, n);
+    kernel.evaluate(cst[cls], at, b, n);    // stages d = x_i - x_j, u, spins; then the block
     double *const fl = f, *const tq = torque;
     int cur_i = carry_i;
     sus::Vec3 fi = carry_fi, ti = carry_ti;
@@ -1069,7 +1073,6 @@ template <int NEWTON_PAIR, int EVFLAG> void PairLBFSGranularSuspension::eval_blo
     std::memcpy(b.i, &flat.i[begin], n * sizeof(int));
     std::memcpy(b.j, &flat.j[begin], n * sizeof(int));
     std::memcpy(bjj, &flat.jj[begin], n * sizeof(int));
-    sus::stage_block_positions(at, b, n);
     flush(n, flat.seg_class[s]);
   }
   if (carry_i >= 0) {

@@ -9,9 +9,17 @@ add_executable(lbm_core_tests
   test_single_phase.cpp
   test_free_surface.cpp
   test_halo_vtk.cpp
+  test_simd_levels.cpp
 )
 target_link_libraries(lbm_core_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_tests DISCOVERY_TIMEOUT 60)
+# LBFS_SIMD=base selects the baseline kernels at run time (portable builds only)
+if(LBFS_SIMD_MULTI)
+  add_test(NAME simd_env_base COMMAND lbm_core_tests
+           --gtest_filter=SimdLevels.EnvironmentVariableCapsTheLevel)
+  set_tests_properties(simd_env_base PROPERTIES ENVIRONMENT "LBFS_SIMD=base"
+                       FAIL_REGULAR_EXPRESSION "SKIPPED|FAILED")
+endif()
 
 add_executable(lbm_core_long_tests test_long.cpp)
 target_link_libraries(lbm_core_long_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
@@ -32,4 +40,14 @@ endif()
 # Particle-coupling tests (another engineer's folder) join when present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/particles/CMakeLists.txt)
   add_subdirectory(particles)
+endif()
+
+# Portable builds: no AVX instruction outside the SIMD copies, in the library and the plugin
+# as linked (the linker keeps one copy of each inline function: it must be baseline code).
+find_program(LBFS_OBJDUMP objdump)
+find_program(LBFS_CHECK_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(LBFS_SIMD_MULTI AND LBFS_OBJDUMP AND LBFS_CHECK_PYTHON)
+  add_test(NAME simd_code_portable
+           COMMAND ${LBFS_CHECK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_simd_code.py
+                   ${LBFS_OBJDUMP} $<TARGET_FILE:lbm_core> $<TARGET_FILE:lbfsplugin>)
 endif()

@@ -5,8 +5,9 @@ set(run_check "${CMAKE_SOURCE_DIR}/tests/cmake/run_and_check.cmake")
 
 add_executable(test_suspension_kernels test_suspension_kernels.cpp)
 target_include_directories(test_suspension_kernels PRIVATE "${CMAKE_SOURCE_DIR}/plugin")
-# the pair style's flags (-march=native, no FMA contraction), so the block kernel is tested as built
-target_link_libraries(test_suspension_kernels PRIVATE GTest::gtest_main lbfs_warnings lbfs_pair_simd)
+# the block kernel's SIMD copies as the pair style uses them (every level this CPU runs is tested)
+target_link_libraries(test_suspension_kernels PRIVATE GTest::gtest_main lbfs_warnings
+                                                      lbfs_suspension_block)
 gtest_discover_tests(test_suspension_kernels PROPERTIES LABELS "pair")
 
 add_executable(test_pair_lammps test_pair_lammps.cpp)

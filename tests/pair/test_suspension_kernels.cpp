@@ -1,8 +1,9 @@
-// Analytic tests of plugin/suspension_kernels.h (no LAMMPS).
+// Analytic tests of plugin/suspension_kernels.h and the block kernel (no LAMMPS).
 // Expectations: the check values of shared/reference/suspension-model.md (their closed forms
 // to 1e-12 relative, the printed decimals to half a unit of their last digit, which is below
 // 1e-6 relative for all but the shear values), conservation laws and the analytic linear
 // spring-dashpot collision.
+#include "suspension_block_simd.h"
 #include "suspension_kernels.h"
 
 #include <gtest/gtest.h>
@@ -710,8 +711,23 @@ struct BlockCase {
   double hist[PairModel::kHistory];
 };
 
-template <class Math>
-double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub)
+// The block kernel's copies that this CPU runs (lbm_core/simd.h), each tested.
+std::vector<const BlockKernels *> kernel_levels()
+{
+  std::vector<const BlockKernels *> k;
+  for (int l = 0; l < lbfs::simd::kLevels; ++l)
+    if (const BlockKernels *t = block_kernels(static_cast<lbfs::simd::Level>(l))) {
+      std::printf("block kernel level %s\n", lbfs::simd::name(static_cast<lbfs::simd::Level>(l)));
+      k.push_back(t);
+    }
+  EXPECT_FALSE(k.empty());
+  return k;
+}
+
+// bitwise: StdMath (kernel.evaluate_std) against evaluate_pair bit for bit; otherwise VecMath
+// (kernel.evaluate) to 1e-12. *outputs (optional) receives every kernel output of every block.
+double compare_block_with_pair(const BlockKernels &kernel, bool bitwise, int &npairs, int &ntouch,
+                               int &nlub, std::vector<double> *outputs = nullptr)
 {
   std::mt19937_64 rng(777123);
   std::uniform_real_distribution<double> uni(-1.0, 1.0), rad(1.0, 4.5), gap(-0.05, 0.9);
@@ -783,7 +799,11 @@ double compare_block_with_pair(bool bitwise, int &npairs, int &ntouch, int &nlub
       b.dy[p] = in.d.y;
       b.dz[p] = in.d.z;
     }
-    evaluate_block<Math>(c, at, b, nblock);
+    (bitwise ? kernel.evaluate_std : kernel.evaluate)(c, at, b, nblock);
+    if (outputs)
+      for (const double *a : {b.h, b.fx, b.fy, b.fz, b.t1x, b.t1y, b.t1z, b.t2x, b.t2y, b.t2z,
+                              b.energy})
+        outputs->insert(outputs->end(), a, a + nblock);
     for (int p = 0; p < nblock; ++p) {
       const PairInput &in = cases[p].in;
       double h_blk[PairModel::kHistory], h_ref[PairModel::kHistory];
@@ -839,26 +859,47 @@ double ulps(double a, double b)
 
 TEST(SuspensionBlock, StdMathBlockIsBitwiseEvaluatePair)
 {
-  int n = 0, t = 0, l = 0;
-  compare_block_with_pair<StdMath>(true, n, t, l);
-  EXPECT_GT(n, 3000);
-  EXPECT_GT(t, 600);
-  EXPECT_GT(l, 1500);
+  for (const BlockKernels *k : kernel_levels()) {
+    int n = 0, t = 0, l = 0;
+    compare_block_with_pair(*k, true, n, t, l);
+    EXPECT_GT(n, 3000);
+    EXPECT_GT(t, 600);
+    EXPECT_GT(l, 1500);
+  }
 }
 
 TEST(SuspensionBlock, VectorisedBlockMatchesEvaluatePair)
 {
+  for (const BlockKernels *k : kernel_levels()) {
+    int n = 0, t = 0, l = 0;
+    const double worst = compare_block_with_pair(*k, false, n, t, l);
+    std::printf("block (VecMath) vs evaluate_pair: %d pairs (%d touching, %d lubricated), worst "
+                "relative difference %.3e\n",
+                n, t, l, worst);
+  }
+}
+
+TEST(SuspensionBlock, EverySimdLevelGivesTheSameBits)
+{
+  // the same arithmetic in every lane width (no FMA contraction, same VecMath), so every
+  // level's kernel output equals the baseline copy's bit for bit (as bit patterns: -0 too)
+  const std::vector<const BlockKernels *> levels = kernel_levels();
+  std::vector<double> ref;
   int n = 0, t = 0, l = 0;
-  const double worst = compare_block_with_pair<VecMath>(false, n, t, l);
-  std::printf("block (VecMath) vs evaluate_pair: %d pairs (%d touching, %d lubricated), worst "
-              "relative difference %.3e\n",
-              n, t, l, worst);
+  compare_block_with_pair(*levels.front(), false, n, t, l, &ref);
+  ASSERT_GT(ref.size(), 30000u);
+  for (std::size_t q = 1; q < levels.size(); ++q) {
+    std::vector<double> out;
+    compare_block_with_pair(*levels[q], false, n, t, l, &out);
+    ASSERT_EQ(out.size(), ref.size());
+    EXPECT_EQ(std::memcmp(out.data(), ref.data(), ref.size() * sizeof(double)), 0) << q;
+  }
 }
 
 TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
 {
-  // stage_block_inputs and stage_block_positions (AVX-512: row loads and a transpose per
-  // eight pairs, scalar tail) against the plain expressions, bitwise, for random atom pairs (repeated atoms, any order)
+  // stage_block_inputs and stage_block_positions of every level (AVX-512: row loads and a
+  // transpose per eight pairs, scalar tail) against the plain expressions, bitwise, for random atom pairs (repeated atoms, any order)
   // and every fill of a block; the last atom's row ends the arrays exactly
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> uni(-3.0, 3.0);
@@ -874,13 +915,14 @@ TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
   at.radius = rads.data();
   std::uniform_int_distribution<int> pick(0, natoms - 1);
   PairBlock b;
+  for (const BlockKernels *k : kernel_levels())
   for (int n = 1; n <= PairBlock::kSize; ++n) {
     for (int p = 0; p < n; ++p) {
       b.i[p] = (p % 5 == 0) ? natoms - 1 : pick(rng);
       b.j[p] = (p % 7 == 3) ? natoms - 1 : pick(rng);
     }
-    stage_block_inputs(at, b, n);
-    stage_block_positions(at, b, n);
+    k->stage_inputs(at, b, n);
+    k->stage_positions(at, b, n);
     for (int p = 0; p < n; ++p) {
       const int i = b.i[p], j = b.j[p];
       ASSERT_TRUE(b.dx[p] == x[3 * i] - x[3 * j] && b.dy[p] == x[3 * i + 1] - x[3 * j + 1] &&

@@ -1,0 +1,45 @@
+// One SIMD copy of the pair style's block kernel (suspension_block_simd.h), compiled once per level
+// by lbfs_simd_copies() (lbm_core/simd.h). Every header comes before the target pragma, so
+// only suspension_block_simd.h's functions (this level's namespace) are compiled for the level.
+#include "suspension_block.h"
+#include "suspension_kernels.h"
+#include "suspension_vecmath.h"
+
+#include "lbm_core/simd.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+LBFS_SIMD_TARGET_BEGIN
+#include "suspension_block_simd.h"
+
+namespace lbfs::suspension::LBFS_SIMD_NS {
+namespace {
+
+void evaluate(const PairConstants &c, const AtomArrays &at, PairBlock &b, int n)
+{
+  stage_block_positions(at, b, n);
+  evaluate_block<VecMath>(c, at, b, n);
+}
+
+void evaluate_std(const PairConstants &c, const AtomArrays &at, PairBlock &b, int n)
+{
+  stage_block_positions(at, b, n);
+  evaluate_block<StdMath>(c, at, b, n);
+}
+
+void stage_inputs(const AtomArrays &at, PairBlock &b, int n) { stage_block_inputs(at, b, n); }
+void stage_positions(const AtomArrays &at, PairBlock &b, int n) { stage_block_positions(at, b, n); }
+
+}    // namespace
+
+extern const BlockKernels block_table;
+const BlockKernels block_table = {&evaluate, &evaluate_std, &stage_inputs, &stage_positions};
+
+}    // namespace lbfs::suspension::LBFS_SIMD_NS
+LBFS_SIMD_TARGET_END
