@@ -24,7 +24,10 @@ void KernelStats::add(const KernelStats &o)
   non_finite = non_finite || o.non_finite;
 }
 
-KernelStats stream_collide(Block &b, const KernelParams &p) { return kernels().stream_collide(b, p); }
+KernelStats stream_collide(Block &b, const KernelParams &p)
+{
+  return kernels().stream_collide(b, p);
+}
 
 bool pair_step_applies(const Block &b) { return kernels().pair_step_applies(b); }
 

@@ -93,8 +93,8 @@ bool set_level(Level l);
   }                                                                                              \
   inline const Type *var##_of(::lbfs::simd::Level l)                                             \
   {                                                                                              \
-    return l == ::lbfs::simd::kAvx512 ? &simd_avx512::var                                       \
-                                      : (l == ::lbfs::simd::kAvx2 ? &simd_avx2::var : &simd_base::var); \
+    if (l == ::lbfs::simd::kAvx512) return &simd_avx512::var;                                    \
+    return l == ::lbfs::simd::kAvx2 ? &simd_avx2::var : &simd_base::var;                         \
   }
 #else
 #define LBFS_SIMD_DECLARE_TABLES(Type, var)                                                      \

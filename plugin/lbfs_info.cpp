@@ -3,6 +3,8 @@
 
 #include "lbfs_plugin.h"
 
+#include "lbm_core/simd.h"
+
 #include "error.h"
 #include "utils.h"
 #include "version.h"
@@ -18,5 +20,7 @@ void LBFSInfo::command(int narg, char **)
                     ", " LAMMPS_UPDATE ")\nLBFS styles:\n";
   for (const auto &p : lbfs::plugin_styles(nullptr))
     out += std::string("  ") + p.style + " " + p.name + "\n";
+  // the vector kernels in use (README "Building by hand"; LBFS_SIMD lowers the level)
+  out += std::string("LBFS SIMD kernels: ") + lbfs::simd::name(lbfs::simd::level()) + "\n";
   utils::logmesg(lmp, out);
 }

@@ -101,6 +101,7 @@ void expect_same_bits(const Fields &a, const Fields &b, const char *what)
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(a[k].size(), b[k].size()) << what << " field " << k;
+    if (a[k].empty()) continue;    // (memcmp of a null pointer is undefined even for 0 bytes)
     EXPECT_EQ(std::memcmp(a[k].data(), b[k].data(), a[k].size() * sizeof(double)), 0)
         << what << " field " << k;
   }

@@ -915,26 +915,27 @@ TEST(SuspensionBlock, StagedInputsAreTheAtomsValues)
   at.radius = rads.data();
   std::uniform_int_distribution<int> pick(0, natoms - 1);
   PairBlock b;
-  for (const BlockKernels *k : kernel_levels())
-  for (int n = 1; n <= PairBlock::kSize; ++n) {
-    for (int p = 0; p < n; ++p) {
-      b.i[p] = (p % 5 == 0) ? natoms - 1 : pick(rng);
-      b.j[p] = (p % 7 == 3) ? natoms - 1 : pick(rng);
-    }
-    k->stage_inputs(at, b, n);
-    k->stage_positions(at, b, n);
-    for (int p = 0; p < n; ++p) {
-      const int i = b.i[p], j = b.j[p];
-      ASSERT_TRUE(b.dx[p] == x[3 * i] - x[3 * j] && b.dy[p] == x[3 * i + 1] - x[3 * j + 1] &&
-                  b.dz[p] == x[3 * i + 2] - x[3 * j + 2])
-          << n << " " << p;
-      ASSERT_TRUE(b.ux[p] == v[3 * i] - v[3 * j] && b.uy[p] == v[3 * i + 1] - v[3 * j + 1] &&
-                  b.uz[p] == v[3 * i + 2] - v[3 * j + 2])
-          << n << " " << p;
-      ASSERT_TRUE(b.w1x[p] == w[3 * i] && b.w1y[p] == w[3 * i + 1] && b.w1z[p] == w[3 * i + 2])
-          << n << " " << p;
-      ASSERT_TRUE(b.w2x[p] == w[3 * j] && b.w2y[p] == w[3 * j + 1] && b.w2z[p] == w[3 * j + 2])
-          << n << " " << p;
+  for (const BlockKernels *k : kernel_levels()) {
+    for (int n = 1; n <= PairBlock::kSize; ++n) {
+      for (int p = 0; p < n; ++p) {
+        b.i[p] = (p % 5 == 0) ? natoms - 1 : pick(rng);
+        b.j[p] = (p % 7 == 3) ? natoms - 1 : pick(rng);
+      }
+      k->stage_inputs(at, b, n);
+      k->stage_positions(at, b, n);
+      for (int p = 0; p < n; ++p) {
+        const int i = b.i[p], j = b.j[p];
+        ASSERT_TRUE(b.dx[p] == x[3 * i] - x[3 * j] && b.dy[p] == x[3 * i + 1] - x[3 * j + 1] &&
+                    b.dz[p] == x[3 * i + 2] - x[3 * j + 2])
+            << n << " " << p;
+        ASSERT_TRUE(b.ux[p] == v[3 * i] - v[3 * j] && b.uy[p] == v[3 * i + 1] - v[3 * j + 1] &&
+                    b.uz[p] == v[3 * i + 2] - v[3 * j + 2])
+            << n << " " << p;
+        ASSERT_TRUE(b.w1x[p] == w[3 * i] && b.w1y[p] == w[3 * i + 1] && b.w1z[p] == w[3 * i + 2])
+            << n << " " << p;
+        ASSERT_TRUE(b.w2x[p] == w[3 * j] && b.w2y[p] == w[3 * j + 1] && b.w2z[p] == w[3 * j + 2])
+            << n << " " << p;
+      }
     }
   }
 }

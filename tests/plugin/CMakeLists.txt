@@ -48,6 +48,14 @@ lbfs_script_test(lmp_lbfs_lists_styles ok
                  COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
                          -in ${here}/in.plugin_list
                  LABELS plugin)
+# LBFS_SIMD=base selects the baseline kernels in the plugin too (portable builds)
+if(LBFS_SIMD_MULTI)
+  lbfs_script_test(lmp_lbfs_simd_env_base ok "LBFS SIMD kernels: base"
+                   COMMAND ${lmp_lbfs_run} -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
+                           -in ${here}/in.plugin_list
+                   LABELS plugin)
+  set_tests_properties(lmp_lbfs_simd_env_base PROPERTIES ENVIRONMENT "LBFS_SIMD=base")
+endif()
 # Each file must stop the run (non-zero status, nothing after `plugin load` executed) with its
 # message: name;file;expected message.
 set(fatal_loads
