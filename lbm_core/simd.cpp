@@ -9,17 +9,17 @@ namespace lbfs::simd {
 
 namespace {
 
+#if defined(LBFS_SIMD_MULTI)
 // The best level this CPU and its operating system support (libgcc's __builtin_cpu_supports
 // also checks that the OS saves the AVX / AVX-512 registers).
 Level cpu_level()
 {
-#if defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
   if (__builtin_cpu_supports("x86-64-v4")) return kAvx512;
   if (__builtin_cpu_supports("x86-64-v3")) return kAvx2;
-#endif
   return kBase;
 }
+#endif
 
 Level highest_available()
 {

@@ -109,25 +109,32 @@ void expect_same_bits(const Fields &a, const Fields &b, const char *what)
 
 TEST(SimdLevels, EveryLevelGivesTheSameBits)
 {
+  // the reference: the lowest level built (base, except in LBFS_NATIVE builds: one level)
   const simd::Level saved = simd::level();
-  ASSERT_TRUE(simd::set_level(simd::kBase));
+  int lowest = 0;
+  while (!simd::available(static_cast<simd::Level>(lowest))) ++lowest;
+  ASSERT_TRUE(simd::set_level(static_cast<simd::Level>(lowest)));
   const Fields tank = tank_run(), box = periodic_run();
   int tested = 0;
-  for (int l = simd::kAvx2; l < simd::kLevels; ++l) {
+  for (int l = lowest + 1; l < simd::kLevels; ++l) {
     if (!simd::set_level(static_cast<simd::Level>(l))) continue;
-    std::printf("[ measured ] level %s against base\n", simd::name(simd::level()));
+    std::printf("[ measured ] level %s against %s\n", simd::name(simd::level()),
+                simd::name(static_cast<simd::Level>(lowest)));
     expect_same_bits(tank_run(), tank, "tank");
     expect_same_bits(periodic_run(), box, "periodic box");
     ++tested;
   }
   simd::set_level(saved);
-  if (!tested) GTEST_SKIP() << "this CPU runs only the baseline level";
+  if (!tested) GTEST_SKIP() << "only one SIMD level built or supported here";
 }
 
 TEST(SimdLevels, SetLevelRefusesWhatIsNotAvailable)
 {
   const simd::Level saved = simd::level();
-  EXPECT_TRUE(simd::available(simd::kBase));
+  EXPECT_TRUE(simd::available(saved));
+#if defined(LBFS_SIMD_MULTI)
+  EXPECT_TRUE(simd::available(simd::kBase));    // portable builds run anywhere
+#endif
   for (int l = 0; l < simd::kLevels; ++l) {
     const auto level = static_cast<simd::Level>(l);
     EXPECT_EQ(simd::set_level(level), simd::available(level)) << l;
