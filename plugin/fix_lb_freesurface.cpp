@@ -713,7 +713,93 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
                         "was built (balance or processors?); the lattice cannot follow");
   }
 
+  wall_warned_ = false; // the wall-contact warning of gather_bodies(): once per run
   const double body = max_body_speed() / u_scale_; // collective: all ranks
+
+  // Compressibility of the liquid column: the hydrostatic density rises by 3 g_lb H_lb from the
+  // surface to the bottom (fluid.md, "Body force"); H_lb = liquid depth along gravity in cells,
+  // measured from the lattice (liquid and interface cells; along z without gravity on the
+  // liquid, for the speed estimate below). Collective.
+  const double glat =
+      std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] + g_lat_[2] * g_lat_[2]);
+  double depth = 0.0; // H_lb
+  {
+    const double gdir[3] = {glat > 0.0 ? g_lat_[0] / glat : 0.0,
+                            glat > 0.0 ? g_lat_[1] / glat : 0.0,
+                            glat > 0.0 ? g_lat_[2] / glat : 1.0};
+    double ext[2] = {-HUGE_VAL, -HUGE_VAL}; // {max, -min} of the cell centres along gdir
+    for (const lbfs::Block &b : impl_->fluid->blocks()) {
+      const lbfs::Int3 e = b.extent(), o = b.offset();
+      for (int z = 0; z < e.z; ++z)
+        for (int y = 0; y < e.y; ++y)
+          for (int x = 0; x < e.x; ++x) {
+            if (!lbfs::is_fluid(b.type(b.index(x, y, z)))) continue;
+            const double s = gdir[0] * (o.x + x) + gdir[1] * (o.y + y) + gdir[2] * (o.z + z);
+            ext[0] = std::max(ext[0], s);
+            ext[1] = std::max(ext[1], -s);
+          }
+    }
+    LBFS_MPI(MPI_Allreduce, MPI_IN_PLACE, ext, 2, MPI_DOUBLE, MPI_MAX, world);
+    if (std::isfinite(ext[0]) && std::isfinite(ext[1])) depth = ext[0] + ext[1] + 1.0;
+  }
+  const double drho = 3.0 * glat * depth;
+  if (drho > 0.01 && !units_printed_) {
+    const std::string what = fmt::format(
+        "Fix lb/freesurface: the hydrostatic density range of the liquid, 3 g_lb H_lb = "
+        "{:.3g} ({:.3g} %, g_lb = {:.3g}, H_lb = {:.6g} cells of liquid along gravity)",
+        drho, 100.0 * drho, glat, depth);
+    const char *remedy =
+        "the lattice fluid is compressible (c_s^2 = 1/3): use a finer dx, or a smaller "
+        "time step at fixed nu (through tau: dt_LB = (tau - 1/2) dx^2 / (3 nu)), or, for a "
+        "closed box with no free surface, no gravity on the liquid and fix gravity on the "
+        "bodies with their excess weight (1 - rho_f/rho_s) g";
+    if (drho > 0.1)
+      error->all(FLERR, "{} exceeds 10 %; {}", what, remedy);
+    if (comm->me == 0) error->warning(FLERR, "{} exceeds 1 %; {}", what, remedy);
+  }
+
+  // Mach number a body starting at rest will reach (docs/fix_lb_freesurface.md, "Units"): the
+  // lesser of the free-fall speed over the liquid depth, sqrt(2 a H) with a = F/(m + m_f/2),
+  // and the Stokes settling speed F/(6 pi mu R); both are upper bounds of the real speed.
+  // F = m g_body - rho_f V g_liquid, g_body the sum of the fix gravity instances acting on it.
+  double est[2] = {0.0, 0.0}; // {speed, 1 if it is the Stokes estimate}
+  if ((coupled_bit_ | bb_bit_) && atom->rmass) {
+    std::vector<std::pair<int, const double *>> gfix;
+    for (int f = 0; f < modify->nfix; ++f) {
+      int dim = 0;
+      if (!utils::strmatch(modify->fix[f]->style, "^gravity")) continue;
+      const auto *gv = static_cast<const double *>(modify->fix[f]->extract("gvec", dim));
+      if (gv) gfix.emplace_back(modify->fix[f]->groupbit, gv);
+    }
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (!(atom->mask[i] & (coupled_bit_ | bb_bit_))) continue;
+      const double m = atom->rmass[i], r = atom->radius[i];
+      const double vol = 4.0 / 3.0 * M_PI * r * r * r;
+      double F[3];
+      for (int k = 0; k < 3; ++k) F[k] = -rho_f_ * vol * gravity_[k];
+      for (const auto &g : gfix)
+        if (atom->mask[i] & g.first)
+          for (int k = 0; k < 3; ++k) F[k] += m * g.second[k];
+      const double fn = std::sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+      const double a = fn / (m + 0.5 * rho_f_ * vol);
+      const double h = depth * dx_;
+      const double u_ff = std::sqrt(2.0 * a * h), u_st = fn / (6.0 * M_PI * mu_ * r);
+      const double u = std::min(u_ff, u_st);
+      if (u > est[0]) {
+        est[0] = u;
+        est[1] = u_st < u_ff ? 1.0 : 0.0;
+      }
+    }
+    // The largest estimate over ranks, with its kind: max of (speed, kind) pairs.
+    struct {
+      double v;
+      int rank;
+    } mine{est[0], comm->me}, top{0.0, 0};
+    LBFS_MPI(MPI_Allreduce, &mine, &top, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+    LBFS_MPI(MPI_Bcast, est, 2, MPI_DOUBLE, top.rank, world);
+    est[0] /= u_scale_;
+  }
+
   if (!units_printed_ && comm->me == 0) {
     utils::logmesg(
         lmp,
@@ -722,11 +808,17 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
         "density = {:.6g}\n"
         "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
         "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
-        "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n",
+        "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n"
+        "  hydrostatic density range 3 g_lb H_lb = {:.4g} (H_lb = {:.6g} cells of liquid "
+        "along gravity)\n"
+        "  estimated body speed from rest: lattice speed {:.4g}, Mach {:.4g} ({})\n",
         id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
         comm->procgrid[2], dx_, dt_lb_, substeps_, md_substeps_, rho_f_, nu_lat_, tau_,
         collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1], g_lat_[2], mu_, rho_gas_, body,
-        body * std::sqrt(3.0));
+        body * std::sqrt(3.0), drho, depth, est[0], est[0] * std::sqrt(3.0),
+        !(coupled_bit_ | bb_bit_) ? "no coupled body"
+        : est[1] > 0.0            ? "Stokes settling speed F/(6 pi mu R)"
+                                  : "free fall over the liquid depth, sqrt(2 a H)");
   }
   units_printed_ = true;
   check_body_speed(body, true);
@@ -1119,6 +1211,26 @@ void FixLBFSFreeSurface::gather_bodies()
       error->all(FLERR, "Fix lb/freesurface: bounceback_group {} holds no atoms", bb_group_);
     m.bb_tags = tags;
     m.bb_states = states;
+    // A body reaching into a lattice wall (box faces lie half-way between the outermost nodes
+    // and the ghost nodes, at -1/2 and n - 1/2 in lattice coordinates) loses the bounce-back
+    // links on that side and overlaps the wall: warn once per run, naming the body and face.
+    for (std::size_t b = 0; b < states.size() && !wall_warned_; ++b)
+      for (int f = 0; f < 6 && !wall_warned_; ++f) {
+        if (face_type_[f] == kFacePeriodic) continue;
+        const int d = f / 2;
+        const double pen = f % 2 == 0 ? -0.5 - (states[b].x[d] - states[b].radius)
+                                      : states[b].x[d] + states[b].radius - (nglobal_[d] - 0.5);
+        if (pen <= 0.0) continue;
+        wall_warned_ = true;
+        if (comm->me == 0)
+          error->warning(FLERR,
+                         "Fix lb/freesurface: bounceback_group body (atom ID {}) reaches {:.3g} "
+                         "cells into the {} wall ({}) at step {}: its cells inside the wall "
+                         "do not belong to it and no fluid lies between it and the wall; keep "
+                         "it off the wall (a contact model, e.g. fix wall/suspension)",
+                         tags[b], pen, kFaceNames[f], kFaceTypeNames[face_type_[f]],
+                         update->ntimestep);
+      }
   }
 
   m.df_states.clear();

@@ -103,6 +103,7 @@ class FixLBFSFreeSurface : public Fix {
   bool units_printed_ = false;
   bool speed_warned_ = false;
   bool outside_warned_ = false;
+  bool wall_warned_ = false; // a bounce-back body reached a lattice wall (once per run)
   long long lb_steps_ = 0;
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)

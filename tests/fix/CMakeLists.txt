@@ -216,6 +216,52 @@ if(LBFS_MPIRUN)
   set_tests_properties(fix_lb_neutral_grain_on_rank_border PROPERTIES
                        LABELS "fix;mpi;coupling" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
+# Compressibility of the liquid column (issue 14, item 2): 3 g_lb H_lb with g_lb = g dt^2/dx
+# and H_lb the liquid depth in cells. fill_height 2.5 = 12.5 cells: rows 0-11 liquid, row 12
+# interface, so H_lb = 13 cells; g = 50, 60, 500, 520 give g_lb = 2.5e-4, 3e-4, 2.5e-3, 2.6e-3
+# and 3 g_lb H_lb = 0.975 %, 1.17 %, 9.75 %, 10.14 %: none, warning, warning, error. A box full
+# of liquid: H_lb = the box height, 22 cells (g = 50: 1.65 %).
+set(remedies "finer dx, or a smaller time step at fixed nu \\(through tau.*no gravity on the liquid and fix gravity on the bodies with their excess weight")
+set(fluid "dx 0.2 tau 0.8 density 1.0")
+lbfs_fix_error(density_range_below_1pc "hydrostatic density range 3 g_lb H_lb = 0.00975 \\(H_lb = 13 cells"
+  "${fluid} gravity 0 0 -50 fill_height 2.5" WARN NOT_REGEX "WARNING: Fix lb/freesurface: the hydrostatic")
+lbfs_fix_error(density_range_above_1pc
+  "WARNING: Fix lb/freesurface: the hydrostatic density range of the liquid, 3 g_lb H_lb = 0.0117 \\(1.17 %, g_lb = 0.0003, H_lb = 13 cells of liquid along gravity\\) exceeds 1 %.*${remedies}"
+  "${fluid} gravity 0 0 -60 fill_height 2.5" WARN)
+lbfs_fix_error(density_range_below_10pc "3 g_lb H_lb = 0.0975 \\(9.75 %.*exceeds 1 %"
+  "${fluid} gravity 0 0 -500 fill_height 2.5" WARN NOT_REGEX "ERROR")
+lbfs_fix_error(density_range_above_10pc
+  "ERROR: Fix lb/freesurface: the hydrostatic density range of the liquid, 3 g_lb H_lb = 0.101 \\(10.1 %, g_lb = 0.0026, H_lb = 13 cells.*exceeds 10 %.*${remedies}"
+  "${fluid} gravity 0 0 -520 fill_height 2.5")
+lbfs_fix_error(density_range_full_box "3 g_lb H_lb = 0.0165 \\(1.65 %, g_lb = 0.00025, H_lb = 22 cells.*exceeds 1 %"
+  "${fluid} gravity 0 0 -50" WARN)
+# Speed a body reaches from rest (issue 14, item 4): the lesser of free fall over the liquid
+# depth sqrt(2 a H), a = F/(m + rho_f V/2), and Stokes F/(6 pi mu R). The body: radius 0.4,
+# mass pi/6 (create_atoms' diameter 1 at density 1; set diameter keeps it), V = 0.26808;
+# no gravity on the liquid, fix gravity g on the body: F = m g; mu = nu = 0.1 dx^2/dt = 4;
+# H = 13 cells = 2.6. g = 20: Stokes 10.472/30.159 = 0.34722 (free fall 9.10): lattice speed
+# 0.34722 dt/dx = 0.001736, Mach 0.003007. g = 20000: free fall sqrt(2 * 15923.4 * 2.6) =
+# 287.75 (Stokes 347.2): lattice speed 1.439, Mach 2.492.
+lbfs_fix_error(speed_estimate_stokes
+  "estimated body speed from rest: lattice speed 0.001736, Mach 0.003007 \\(Stokes settling speed"
+  "${fluid} fill_height 2.5 bounceback_group p" WARN EXTRA "fix g p gravity 20 vector 0 0 -1")
+lbfs_fix_error(speed_estimate_free_fall
+  "estimated body speed from rest: lattice speed 1.439, Mach 2.492 \\(free fall over the liquid depth"
+  "${fluid} fill_height 2.5 bounceback_group p" WARN EXTRA "fix g p gravity 20000 vector 0 0 -1")
+set_tests_properties(fix_lb_warning_density_range_below_1pc fix_lb_warning_density_range_above_1pc
+  fix_lb_warning_density_range_below_10pc fix_lb_error_density_range_above_10pc
+  fix_lb_warning_density_range_full_box fix_lb_warning_speed_estimate_stokes
+  fix_lb_warning_speed_estimate_free_fall PROPERTIES LABELS "fix;coupling")
+# A bounce-back body reaching into a wall (issue 14, item 3): named, once per run (two runs:
+# exactly two warnings; the body in the middle is never named).
+set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
+        -in ${here}/in.wall_contact)
+add_test(NAME fix_lb_warning_body_in_wall
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=ok
+                 "-DREGEX=WARNING: Fix lb/freesurface: bounceback_group body \\(atom ID 2\\) reaches 0.5 cells into the zhi wall \\(noslip\\) at step 0.*into the zhi wall \\(noslip\\) at step 1:.*LBFS-TEST: run finished"
+                 "-DNOT_REGEX=atom ID 1\\)|into the zhi wall.*into the zhi wall.*into the zhi wall"
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/warning_body_in_wall -P ${run_check})
+set_tests_properties(fix_lb_warning_body_in_wall PROPERTIES LABELS "fix;coupling")
 lbfs_fix_error(substeps_and_md_substeps
   "Illegal fix lb/freesurface command: substeps 2 and md_substeps 3: give at most one of them > 1"
   "${good} substeps 2 md_substeps 3")
