@@ -105,6 +105,26 @@ void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
 
 void MovingSpheres::place(Fluid &fluid) { revoxelise(fluid, false); }
 
+// exchange_[k] += scale * j (the momentum of cell c) and its moment about the centre of sphere k.
+void MovingSpheres::add_exchange(const Block &b, std::size_t c, int k, const double j[3],
+                                 double scale)
+{
+  const SphereState &sp = spheres_[k];
+  const Int3 l = b.coords(c), o = b.offset();
+  const DomainSpec &dom = b.domain();
+  double r[3], p[3], t[3];
+  for (int d = 0; d < 3; ++d) {
+    r[d] = displacement(o[d] + l[d], sp.x[d], dom.size[d], dom.periodic(d));
+    p[d] = scale * j[d];
+  }
+  cross(r, p, t);
+  SphereLoad &e = exchange_[k];
+  for (int d = 0; d < 3; ++d) {
+    e.force[d] += p[d];
+    e.torque[d] += t[d];
+  }
+}
+
 void MovingSpheres::before_stream(Fluid &fluid)
 {
   revoxelise(fluid, true);
@@ -117,6 +137,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   HaloExchange &halo = fluid.halo();
   const double rho_gas = fluid.params().rho_gas;
   stats_ = MovingSphereStats{};
+  exchange_.assign(spheres_.size(), SphereLoad{});
   long long changed = 0;
   std::vector<std::vector<std::size_t>> candidates(blocks.size());
 
@@ -142,6 +163,21 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
             m = b.mass[c];
           stats_.covered_mass += m;
           ++stats_.covered;
+          // Its momentum goes to the body: sum f c of a liquid cell, the share m/rho of it of
+          // an interface cell (it holds m of a cell of density rho), nothing of gas.
+          if (conserve && is_fluid(t)) {
+            double rho = 0.0, j[3] = {0.0, 0.0, 0.0};
+            for (int i = 0; i < kQ; ++i) {
+              const double fi = b.f(i, c);
+              rho += fi;
+              j[0] += fi * kCx[i];
+              j[1] += fi * kCy[i];
+              j[2] += fi * kCz[i];
+            }
+            const double share = t == kLiquid ? 1.0 : (rho > 0.0 ? m / rho : 0.0);
+            for (double &jd : j) jd *= share;
+            add_exchange(b, c, k, j, 1.0);
+          }
         }
         b.set_type(c, kMovingSolid);
         b.fill[c] = 0.0;
@@ -221,6 +257,16 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         }
         b.macro[c] = m;
         for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+        // The new fluid's momentum (sum f^eq c = m u, times the fill of an interface cell) comes
+        // from the body.
+        double j[3] = {0.0, 0.0, 0.0};
+        for (int i = 0; i < kQ; ++i) {
+          j[0] += b.f(i, c) * kCx[i];
+          j[1] += b.f(i, c) * kCy[i];
+          j[2] += b.f(i, c) * kCz[i];
+        }
+        if (conserve)
+          add_exchange(b, c, s.owner[c], j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
         if (gas_nb) {
           const double phi = opt_.uncovered_interface_fill;
           b.set_type(c, kInterface);
@@ -330,6 +376,12 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       links += cl.links;
     }
   }
+  // Momentum of the cells covered (+) and uncovered (-) in this call (revoxelise).
+  for (std::size_t k = 0; k < loads_.size() && k < exchange_.size(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      loads_[k].force[d] += exchange_[k].force[d];
+      loads_[k].torque[d] += exchange_[k].torque[d];
+    }
   stats_.ladd_mass = ladd;
   stats_.links = links;
   fluid.add_to_excess_pool(-ladd);

@@ -11,7 +11,8 @@
 //      the pool in advance) -- see docs/lbm_core_particles.md for the proof;
 //   3. computes, from the same post-collision PDFs the coming stream will bounce back, the
 //      gauge momentum-exchange force and torque on each sphere (link-wise, torque about the centre
-//      with the link mid-point as lever arm). Only links whose fluid cell is an interior cell of a
+//      with the link mid-point as lever arm), plus the momentum of the cells covered (given to
+//      the body) and uncovered (taken from it) in step 2, so fluid + bodies conserve momentum. Only links whose fluid cell is an interior cell of a
 //      block count, so summing loads() over all processes counts every link exactly once.
 // Sphere i of set_spheres() keeps its identity between calls (index = identity).
 
@@ -78,11 +79,13 @@ class MovingSpheres {
   void compute_loads(Fluid &fluid);
   void voxelise_block(const Block &b, BlockState &s);
   void body_velocity(const Block &b, std::size_t c, int k, double u[3]) const;
+  void add_exchange(const Block &b, std::size_t c, int k, const double j[3], double scale);
 
   MovingSphereOptions opt_;
   std::vector<SphereState> spheres_;
   std::vector<BlockState> state_;
   std::vector<SphereLoad> loads_;
+  std::vector<SphereLoad> exchange_;    // momentum of covered/uncovered cells, this call
   MovingSphereStats stats_;
 };
 

@@ -18,3 +18,10 @@ target_include_directories(lbm_core_particles_long_tests PRIVATE ${CMAKE_CURRENT
 target_link_libraries(lbm_core_particles_long_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_particles_long_tests PROPERTIES LABELS long
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+
+# Fluid-body coupling (issues 11 and 14): lbm_core;particles;coupling.
+add_executable(lbm_core_particles_coupling_tests test_particles_momentum.cpp)
+target_include_directories(lbm_core_particles_coupling_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(lbm_core_particles_coupling_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
+gtest_discover_tests(lbm_core_particles_coupling_tests PROPERTIES LABELS coupling
+                     ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
