@@ -314,6 +314,10 @@ void MovingSpheres::compute_loads(Fluid &fluid)
   for (SphereLoad &l : loads_) l = SphereLoad{};
   double ladd = 0.0;
   long long links = 0;
+  const bool implicit = response_.size() == spheres_.size() &&
+                        std::any_of(response_.begin(), response_.end(),
+                                    [](const SphereResponse &r) { return r.mass > 0.0; });
+  std::vector<double> kl(implicit ? 42 * spheres_.size() : 0, 0.0);    // per sphere: K, l
   std::vector<Block> &blocks = fluid.blocks();
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
@@ -361,6 +365,23 @@ void MovingSpheres::compute_loads(Fluid &fluid)
           cl.torque[d] += tq[d];
         }
         if (t == kLiquid) cl.ladd += ladd_term;
+        if (implicit) {
+          // Ladd term 6 w rho c.(v + omega x r_s) = 6 w rho (c, r_s x c).(v, omega): its load
+          // is -6 w rho (c, r x c) (c, r_s x c)^T (v, omega), r the link mid-point.
+          const double ci[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
+          double rs[3], q[3], rc[3];
+          for (int d = 0; d < 3; ++d)
+            rs[d] = displacement(o[d] + ls[d], sp.x[d], dom.size[d], dom.periodic(d));
+          cross(rs, ci, q);
+          cross(r, ci, rc);
+          const double wr = 6.0 * kW[i] * rho;
+          const double row[6] = {ci[0], ci[1], ci[2], rc[0], rc[1], rc[2]};
+          const double col[6] = {ci[0], ci[1], ci[2], q[0], q[1], q[2]};
+          for (int x = 0; x < 6; ++x)
+            for (int y = 0; y < 6; ++y) cl.k[6 * x + y] += wr * row[x] * col[y];
+          if (t == kLiquid)
+            for (int y = 0; y < 6; ++y) cl.l[y] += wr * col[y];
+        }
         ++cl.links;
       }
     }
@@ -374,6 +395,11 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       }
       ladd += cl.ladd;
       links += cl.links;
+      if (implicit) {
+        double *q = &kl[42 * static_cast<std::size_t>(s.owner[s.cells[j]])];
+        for (int x = 0; x < 36; ++x) q[x] += cl.k[x];
+        for (int x = 0; x < 6; ++x) q[36 + x] += cl.l[x];
+      }
     }
   }
   // Momentum of the cells covered (+) and uncovered (-) in this call (revoxelise).
@@ -382,9 +408,87 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       loads_[k].force[d] += exchange_[k].force[d];
       loads_[k].torque[d] += exchange_[k].torque[d];
     }
+  if (implicit) ladd += solve_implicit(fluid, kl);
   stats_.ladd_mass = ladd;
   stats_.links = links;
   fluid.add_to_excess_pool(-ladd);
+}
+
+// Implicit Ladd term (Lowe, Frenkel & Masters 1995; Ladd & Verberg 2001). The loads computed
+// with the given motion u0 = (v, omega) are F(u0) = F_e - K u0; the body's velocity during the
+// step is u* = u0 + h M^-1 (F_other + F(u*)), i.e. (1 + h M^-1 K) (u* - u0) = h M^-1 (F_other +
+// F(u0)), with K, F summed over processes (one reduction). The fluid then sees u* (its
+// solid_velocity is rewritten) and the loads are F(u*) = F(u0) - K (u* - u0), so fluid and body
+// exchange the same momentum. Returns the change of the Ladd mass of this process's links.
+double MovingSpheres::solve_implicit(Fluid &fluid, const std::vector<double> &kl)
+{
+  const std::size_t ns = spheres_.size();
+  std::vector<double> tot(48 * ns);    // per sphere: F(u0) (6), K (36), padding
+  for (std::size_t k = 0; k < ns; ++k) {
+    for (int d = 0; d < 3; ++d) {
+      tot[48 * k + d] = loads_[k].force[d];
+      tot[48 * k + 3 + d] = loads_[k].torque[d];
+    }
+    for (int x = 0; x < 36; ++x) tot[48 * k + 6 + x] = kl[42 * k + x];
+  }
+  fluid.halo().sum(tot.data(), static_cast<int>(tot.size()));
+  double dladd = 0.0;
+  for (std::size_t k = 0; k < ns; ++k) {
+    const SphereResponse &rs = response_[k];
+    if (!(rs.mass > 0.0)) continue;
+    if (!(rs.inertia > 0.0))
+      throw Error("lbfs::MovingSpheres: implicit sphere " + std::to_string(k) +
+                  " needs a moment of inertia > 0");
+    const double *F = &tot[48 * k], *K = &tot[48 * k + 6];
+    double A[6][7];    // augmented system, Gaussian elimination with partial pivoting
+    for (int x = 0; x < 6; ++x) {
+      const double minv = 1.0 / (x < 3 ? rs.mass : rs.inertia);
+      for (int y = 0; y < 6; ++y) A[x][y] = (x == y ? 1.0 : 0.0) + rs.h * minv * K[6 * x + y];
+      A[x][6] = rs.h * minv * ((x < 3 ? rs.force[x] : rs.torque[x - 3]) + F[x]);
+    }
+    for (int c = 0; c < 6; ++c) {
+      int piv = c;
+      for (int x = c + 1; x < 6; ++x)
+        if (std::abs(A[x][c]) > std::abs(A[piv][c])) piv = x;
+      for (int y = 0; y < 7; ++y) std::swap(A[c][y], A[piv][y]);
+      for (int x = c + 1; x < 6; ++x) {
+        const double m = A[x][c] / A[c][c];
+        for (int y = c; y < 7; ++y) A[x][y] -= m * A[c][y];
+      }
+    }
+    double du[6];
+    for (int x = 5; x >= 0; --x) {
+      double v = A[x][6];
+      for (int y = x + 1; y < 6; ++y) v -= A[x][y] * du[y];
+      du[x] = v / A[x][x];
+    }
+    // This process's loads and Ladd mass at u*.
+    const double *Kl = &kl[42 * k], *l = &kl[42 * k + 36];
+    for (int x = 0; x < 6; ++x) {
+      double dk = 0.0;
+      for (int y = 0; y < 6; ++y) dk += Kl[6 * x + y] * du[y];
+      (x < 3 ? loads_[k].force[x] : loads_[k].torque[x - 3]) -= dk;
+      dladd += l[x] * du[x];
+    }
+    for (int d = 0; d < 3; ++d) {
+      spheres_[k].v[d] += du[d];
+      spheres_[k].omega[d] += du[3 + d];
+    }
+  }
+  // The fluid sees u*: rewrite the wall velocity of every cell (ghosts included) of the bodies.
+  std::vector<Block> &blocks = fluid.blocks();
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    Block &b = blocks[bi];
+    const std::size_t n = b.ncells();
+    for (std::size_t c : state_[bi].cells) {
+      const int k = state_[bi].owner[c];
+      if (!(response_[k].mass > 0.0)) continue;
+      double u[3];
+      body_velocity(b, c, k, u);
+      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = u[d];
+    }
+  }
+  return dladd;
 }
 
 }    // namespace lbfs

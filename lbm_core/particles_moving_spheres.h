@@ -40,6 +40,16 @@ struct MovingSphereStats {
   double ladd_mass = 0.0;         // mass the coming stream's Ladd terms add to liquid cells
 };
 
+// The body's response for the implicit Ladd term (set_response()): the fluid step sees the body
+// moving at u* = u + h M^-1 (F_other + F(u*)), with F(u*) = F_e - K u* linear in the body's
+// velocity through the Ladd term (docs/lbm_core_particles.md, "Implicit Ladd term").
+struct SphereResponse {
+  double mass = 0.0;       // lattice mass; <= 0: explicit (the fluid sees the v, omega given)
+  double inertia = 0.0;    // moment of inertia about the centre (lattice units)
+  double force[3] = {0.0, 0.0, 0.0}, torque[3] = {0.0, 0.0, 0.0};    // other loads, this step
+  double h = 0.5;          // fraction of the step's impulse in u* (velocity Verlet: 1/2)
+};
+
 class MovingSpheres {
  public:
   // Enables Block::solid_velocity / solid_force on the fluid.
@@ -58,6 +68,11 @@ class MovingSpheres {
   // Load on each sphere from this process's blocks, for the stream that follows the last
   // before_stream() (the caller sums over processes).
   const std::vector<SphereLoad> &loads() const { return loads_; }
+  // Implicit Ladd term for the next before_stream() calls (one entry per sphere, or empty for
+  // explicit). Needs one reduction over processes per step.
+  void set_response(const std::vector<SphereResponse> &r) { response_ = r; }
+  // The spheres as the last before_stream() used them: v, omega are u* where implicit.
+  const std::vector<SphereState> &motion() const { return spheres_; }
   const MovingSphereStats &stats() const { return stats_; }
   // Interior solid cells of sphere k on this process (its lattice volume, summed over ranks).
   long long solid_cells(std::size_t k) const;
@@ -68,6 +83,8 @@ class MovingSpheres {
     double force[3] = {0, 0, 0}, torque[3] = {0, 0, 0};
     double ladd = 0.0;
     long long links = 0;
+    double k[36] = {};    // Ladd load per unit (v, omega): -k (v, omega) (implicit only)
+    double l[6] = {};     // Ladd mass into liquid cells per unit (v, omega)
   };
   struct BlockState {
     std::vector<int> owner;        // sphere covering the cell (-1: none), ghosts included
@@ -80,12 +97,14 @@ class MovingSpheres {
   void voxelise_block(const Block &b, BlockState &s);
   void body_velocity(const Block &b, std::size_t c, int k, double u[3]) const;
   void add_exchange(const Block &b, std::size_t c, int k, const double j[3], double scale);
+  double solve_implicit(Fluid &fluid, const std::vector<double> &kl);
 
   MovingSphereOptions opt_;
   std::vector<SphereState> spheres_;
   std::vector<BlockState> state_;
   std::vector<SphereLoad> loads_;
   std::vector<SphereLoad> exchange_;    // momentum of covered/uncovered cells, this call
+  std::vector<SphereResponse> response_;
   MovingSphereStats stats_;
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace lbfs::test {
 namespace {
@@ -95,6 +96,119 @@ TEST(ParticlesMomentum, ClosedBoxFluidPlusBodyConserved)
   EXPECT_GT(covered, 200);
   EXPECT_GT(uncovered, 200);
   EXPECT_LT(worst, 1e-12);
+}
+
+struct PulledSphere {
+  double residual = 0.0;      // max |P_fluid + M v + wall impulse - pulls - P0| / (F t_end)
+  double v_end = 0.0;         // x velocity at the end
+  double v_terminal = 0.0;    // Aitken extrapolation of v at steps n/2, 3n/4, n (exponential approach)
+  double wobble = 0.0;        // rms (F_n - F_(n-1)) / F_pull over the quiet steps of the last quarter
+  bool finite = true;
+};
+
+// A sphere (radius 3.3) of density rho_s pulled along x by a constant force through a closed box
+// of liquid (24 x 18 x 18, no gravity), integrated by v += (F_pull + F)/M, omega += T/I (I = 0.4
+// M R^2); implicit: the Ladd term solved with the body's response (h = 1/2), else explicit.
+PulledSphere pull_sphere(double rho_s, double tau, bool implicit, int steps, double pull)
+{
+  FluidParams p;
+  p.tau = tau;
+  auto fluid = Fluid::make_local(box(24, 18, 18, FaceType::kNoSlip, FaceType::kNoSlip, FaceType::kNoSlip), p, {2, 1, 1});
+  fluid->initialize([](Int3) { return CellInit{}; });
+  std::vector<SphereState> s{sphere_at(8.3, 8.4, 8.7, 3.3)};
+  const double vol = 4.0 / 3.0 * M_PI * std::pow(s[0].radius, 3);
+  const double mass = rho_s * vol, inertia = 0.4 * mass * s[0].radius * s[0].radius;
+  MovingSpheres bb(*fluid);
+  bb.set_spheres(s);
+  bb.place(*fluid);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
+  LiquidStepper st(*fluid, h);
+  std::vector<SphereResponse> resp(1);
+  resp[0].mass = implicit ? mass : 0.0;
+  resp[0].inertia = inertia;
+  resp[0].force[0] = pull;
+  bb.set_response(resp);
+  const std::array<double, 3> p0 = fluid_momentum(*fluid);
+  PulledSphere r;
+  double wall[3] = {0, 0, 0}, f_prev = 0.0, wob2 = 0.0;
+  long long nwob = 0;
+  bool quiet_prev = false;
+  double v1 = 0.0, v2 = 0.0;
+  for (int k = 0; k < steps && r.finite; ++k) {
+    bb.set_spheres(s);
+    try {
+      st.step();
+    } catch (const UnstableError &) {    // the explicit coupling of a light body blows up
+      r.finite = false;
+      break;
+    }
+    for (int f = 0; f < 6; ++f)
+      for (int d = 0; d < 3; ++d) wall[d] += st.stats().wall_force[f][d];
+    const SphereLoad &ld = bb.loads()[0];
+    for (int d = 0; d < 3; ++d) {
+      s[0].v[d] += ((d == 0 ? pull : 0.0) + ld.force[d]) / mass;
+      s[0].omega[d] += ld.torque[d] / inertia;
+      s[0].x[d] += s[0].v[d];
+      r.finite = r.finite && std::isfinite(s[0].v[d]) && std::abs(s[0].v[d]) < 0.3;
+    }
+    // Quiet steps: no cell covered or uncovered in this step or the previous one (each such event
+    // is an impulse rho u_body by design, not an oscillation).
+    const bool quiet = bb.stats().covered + bb.stats().uncovered == 0;
+    if (k >= 3 * steps / 4 && quiet && quiet_prev) {
+      wob2 += std::pow((ld.force[0] - f_prev) / pull, 2);
+      ++nwob;
+    }
+    quiet_prev = quiet;
+    f_prev = ld.force[0];
+    if (k + 1 == steps / 2) v1 = s[0].v[0];
+    if (k + 1 == 3 * steps / 4) v2 = s[0].v[0];
+    const std::array<double, 3> pf = fluid_momentum(*fluid);
+    const double pulls = pull * (k + 1);
+    for (int d = 0; d < 3; ++d)
+      r.residual = std::max(r.residual, std::abs(pf[d] - p0[d] + mass * s[0].v[d] + wall[d] -
+                                                 (d == 0 ? pulls : 0.0)) / (pull * steps));
+  }
+  r.v_end = s[0].v[0];
+  const double den = v1 + r.v_end - 2.0 * v2;
+  r.v_terminal = std::abs(den) > 1e-3 * std::abs(r.v_end) ? (v1 * r.v_end - v2 * v2) / den : r.v_end;
+  r.wobble = nwob > 0 ? std::sqrt(wob2 / nwob) : 0.0;
+  return r;
+}
+
+// Issue 14, item 1: light and neutrally buoyant bodies at low tau. The explicit coupling of a
+// rho_s = 1 sphere blows up at tau = 0.55 (measured: within ~1000 steps); the implicit one runs,
+// conserves fluid + body momentum (the pull's impulse and the wall forces accounted for, 1e-11 of
+// the pull impulse: round-off of ~10^7 additions) and reaches the terminal velocity of the
+// stable heavy (rho_s = 10) explicit body -- the steady Stokes drag does not depend on the body's
+// inertia -- within 2 % (measured: see the printout). Quiet-step force noise (steps without a
+// cover/uncover event) at most twice that of the heavy explicit body: no growing oscillation.
+TEST(ParticlesImplicit, LightAndNeutralSpheresAtLowTau)
+{
+  const int steps = 2000;
+  const double pull = 2e-3;
+  const PulledSphere ref = pull_sphere(10.0, 0.55, false, steps, pull);
+  ASSERT_TRUE(ref.finite);
+  const PulledSphere expl = pull_sphere(1.0, 0.55, false, steps, pull);
+  EXPECT_FALSE(expl.finite) << "the explicit coupling of a neutral sphere at tau 0.55 was expected to fail";
+  std::printf("[ implicit Ladd ] reference rho_s 10 explicit: v %.5e (terminal %.5e), noise %.3e; "
+              "rho_s 1 explicit finite %d\n", ref.v_end, ref.v_terminal, ref.wobble, expl.finite);
+  for (double rho : {0.5, 1.0}) {
+    const PulledSphere r = pull_sphere(rho, 0.55, true, steps, pull);
+    std::printf("[ implicit Ladd ] rho_s %.2f tau 0.55: v %.5e terminal %.5e (%+.2f %%), noise %.3e, "
+                "momentum %.2e\n", rho, r.v_end, r.v_terminal, 100.0 * (r.v_terminal / ref.v_terminal - 1.0),
+                r.wobble, r.residual);
+    EXPECT_TRUE(r.finite);
+    EXPECT_NEAR(r.v_terminal / ref.v_terminal, 1.0, 0.02);
+    EXPECT_LT(r.wobble, 2.0 * ref.wobble);
+    EXPECT_LT(r.residual, 1e-11);
+  }
+  // The lowest tau the fluid allows: stable, momentum conserved (not yet terminal).
+  const PulledSphere low = pull_sphere(1.0, 0.51, true, steps, pull);
+  std::printf("[ implicit Ladd ] rho_s 1 tau 0.51: finite %d v %.5e momentum %.2e\n", low.finite,
+              low.v_end, low.residual);
+  EXPECT_TRUE(low.finite);
+  EXPECT_LT(low.residual, 1e-11);
 }
 
 }    // namespace
