@@ -93,6 +93,7 @@ struct FixLBFSFreeSurface::Impl {
   // Bounce-back bodies: all of them on every rank, sorted by tag (index = identity).
   std::vector<tagint> bb_tags;
   std::vector<lbfs::SphereState> bb_states;
+  std::vector<lbfs::SphereResponse> bb_response; // implicit Ladd term (lattice units)
   // Direct forcing: one copy per tag among this rank's owned + ghost atoms, and its atom index.
   std::vector<lbfs::SphereState> df_states;
   std::vector<int> df_index;
@@ -941,7 +942,13 @@ void FixLBFSFreeSurface::advance_fluid()
             for (int k = 0; k < 3; ++k) b.x[k] -= back * b.v[k];
         return st;
       };
-      if (m.impactor) m.impactor->set_spheres(at_substep(m.bb_states));
+      if (m.impactor) {
+        m.impactor->set_spheres(at_substep(m.bb_states));
+        // Implicit Ladd term (docs/fix_lb_freesurface.md, "Bounce-back bodies: implicit
+        // coupling") where one LB step is one MD step; explicit with substeps / md_substeps.
+        const bool implicit = substeps_ == 1 && md_substeps_ == 1;
+        m.impactor->set_response(implicit ? m.bb_response : std::vector<lbfs::SphereResponse>{});
+      }
       if (m.suspension) {
         m.suspension->set_particles(at_substep(m.df_states));
         // The grains' velocity changes once per MD step: in the first substep.
@@ -1172,7 +1179,9 @@ void FixLBFSFreeSurface::gather_bodies()
   };
 
   if (bb_bit_) {
-    constexpr int kRec = 11; // tag, x3, v3, omega3, radius
+    // tag, x3, v3, omega3, radius; mass, f3, torque3 of the implicit Ladd term (lattice units:
+    // the loads already on the atom, i.e. from styles that ran before this fix's post_force)
+    constexpr int kRec = 18;
     std::vector<double> mine;
     for (int i = 0; i < atom->nlocal; ++i)
       if (mask[i] & bb_bit_) {
@@ -1182,25 +1191,39 @@ void FixLBFSFreeSurface::gather_bodies()
         mine.insert(mine.end(), s.v, s.v + 3);
         mine.insert(mine.end(), s.omega, s.omega + 3);
         mine.push_back(s.radius);
+        mine.push_back(atom->rmass ? atom->rmass[i] / m_scale_ : 0.0);
+        for (int k = 0; k < 3; ++k) mine.push_back(atom->f[i][k] / f_scale_);
+        for (int k = 0; k < 3; ++k)
+          mine.push_back(atom->torque ? atom->torque[i][k] / (f_scale_ * dx_) : 0.0);
       }
     std::vector<double> all = allgather_doubles(mine, world);
-    std::map<tagint, lbfs::SphereState> bytag;
+    std::map<tagint, std::pair<lbfs::SphereState, lbfs::SphereResponse>> bytag;
     for (std::size_t r = 0; r < all.size() / kRec; ++r) {
       const double *q = &all[r * kRec];
       lbfs::SphereState s;
+      lbfs::SphereResponse resp;
       for (int k = 0; k < 3; ++k) {
         s.x[k] = q[1 + k];
         s.v[k] = q[4 + k];
         s.omega[k] = q[7 + k];
+        resp.force[k] = q[12 + k];
+        resp.torque[k] = q[15 + k];
       }
       s.radius = q[10];
-      bytag[static_cast<tagint>(q[0])] = s;
+      // Velocity Verlet (fix nve/sphere): the body moves at v(t) = v(t - dt/2) + dt/(2m) F(t)
+      // when the fluid step's force acts, so h = 1/2; inertia of a solid sphere 0.4 m r^2.
+      resp.mass = q[11];
+      resp.inertia = 0.4 * q[11] * s.radius * s.radius;
+      resp.h = 0.5;
+      bytag[static_cast<tagint>(q[0])] = {s, resp};
     }
     std::vector<tagint> tags;
     std::vector<lbfs::SphereState> states;
+    m.bb_response.clear();
     for (const auto &kv : bytag) {
       tags.push_back(kv.first);
-      states.push_back(kv.second);
+      states.push_back(kv.second.first);
+      m.bb_response.push_back(kv.second.second);
     }
     if (m.impactor && !m.bb_tags.empty() && tags != m.bb_tags)
       error->all(FLERR,

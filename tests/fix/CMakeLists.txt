@@ -41,7 +41,9 @@ if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
   set_tests_properties(fix_lb_serial_vs_mpi_fluid_bitwise fix_lb_serial_vs_mpi_coupled
                        fix_lb_restart_across_rank_counts PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
   # Batched reductions: MPI_Allreduce per MD step, counted with a PMPI wrapper (LD_PRELOAD,
-  # which a sanitizer runtime must precede: not in sanitizer builds). Measured 4.02 and 5.99.
+  # which a sanitizer runtime must precede: not in sanitizer builds). Measured 4.02 and 6.99
+  # (5.99 + 1: the implicit Ladd term of the bounce-back impactor reduces its loads before the
+  # stream, docs/fix_lb_freesurface.md).
   if(NOT LBFS_SANITIZE)
     add_library(lbfs_pmpi_count MODULE pmpi_count_allreduce.c)
     target_link_libraries(lbfs_pmpi_count PRIVATE MPI::MPI_C)
@@ -51,7 +53,7 @@ if(LBFS_MPIRUN AND LBFS_DEBIAN_PYTHON)
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     add_test(NAME fix_lb_allreduce_per_step_coupled
              COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/run_count_allreduce.py $<TARGET_FILE:lmp_lbfs>
-                     $<TARGET_FILE:lbfsplugin> $<TARGET_FILE:lbfs_pmpi_count> ${here}/in.mpi 6.1
+                     $<TARGET_FILE:lbfsplugin> $<TARGET_FILE:lbfs_pmpi_count> ${here}/in.mpi 7.1
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(fix_lb_allreduce_per_step_fluid fix_lb_allreduce_per_step_coupled
                          PROPERTIES LABELS "fix;mpi" TIMEOUT 300)
