@@ -1179,9 +1179,8 @@ void FixLBFSFreeSurface::gather_bodies()
   };
 
   if (bb_bit_) {
-    // tag, x3, v3, omega3, radius; mass, f3, torque3 of the implicit Ladd term (lattice units:
-    // the loads already on the atom, i.e. from styles that ran before this fix's post_force)
-    constexpr int kRec = 18;
+    // tag, x3, v3, omega3, radius, mass (lattice units; the mass for the implicit Ladd term)
+    constexpr int kRec = 12;
     std::vector<double> mine;
     for (int i = 0; i < atom->nlocal; ++i)
       if (mask[i] & bb_bit_) {
@@ -1192,9 +1191,6 @@ void FixLBFSFreeSurface::gather_bodies()
         mine.insert(mine.end(), s.omega, s.omega + 3);
         mine.push_back(s.radius);
         mine.push_back(atom->rmass ? atom->rmass[i] / m_scale_ : 0.0);
-        for (int k = 0; k < 3; ++k) mine.push_back(atom->f[i][k] / f_scale_);
-        for (int k = 0; k < 3; ++k)
-          mine.push_back(atom->torque ? atom->torque[i][k] / (f_scale_ * dx_) : 0.0);
       }
     std::vector<double> all = allgather_doubles(mine, world);
     std::map<tagint, std::pair<lbfs::SphereState, lbfs::SphereResponse>> bytag;
@@ -1206,12 +1202,12 @@ void FixLBFSFreeSurface::gather_bodies()
         s.x[k] = q[1 + k];
         s.v[k] = q[4 + k];
         s.omega[k] = q[7 + k];
-        resp.force[k] = q[12 + k];
-        resp.torque[k] = q[15 + k];
       }
       s.radius = q[10];
       // Velocity Verlet (fix nve/sphere): the body moves at v(t) = v(t - dt/2) + dt/(2m) F(t)
       // when the fluid step's force acts, so h = 1/2; inertia of a solid sphere 0.4 m r^2.
+      // Other loads (gravity, contacts) are left out of the response: what is on the atom at
+      // this point depends on the order of the fixes, and a result (and a restart) must not.
       resp.mass = q[11];
       resp.inertia = 0.4 * q[11] * s.radius * s.radius;
       resp.h = 0.5;

@@ -264,6 +264,16 @@ add_test(NAME fix_lb_warning_body_in_wall
                  "-DNOT_REGEX=atom ID 1\\)|into the zhi wall.*into the zhi wall.*into the zhi wall"
                  -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/warning_body_in_wall -P ${run_check})
 set_tests_properties(fix_lb_warning_body_in_wall PROPERTIES LABELS "fix;coupling")
+# Implicit Ladd term through LAMMPS (issue 14, item 1): rho_s/rho_f = 1.16 at tau = 0.55 settles
+# steadily in a closed box, excess weight on the body (the input states the expectations).
+set(cmd $<TARGET_FILE:lmp_lbfs> -log none -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin>
+        -in ${here}/in.bbody_light)
+add_test(NAME fix_lb_bbody_light_settles
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=ok "-DREGEX=LBFS-TEST: settling steady"
+                 "-DNOT_REGEX=ERROR|WARNING: Fix lb/freesurface"
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/bbody_light -P ${run_check})
+set_tests_properties(fix_lb_bbody_light_settles PROPERTIES LABELS "fix;coupling"
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 lbfs_fix_error(substeps_and_md_substeps
   "Illegal fix lb/freesurface command: substeps 2 and md_substeps 3: give at most one of them > 1"
   "${good} substeps 2 md_substeps 3")
