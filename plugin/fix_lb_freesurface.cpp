@@ -720,14 +720,15 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
   // Compressibility of the liquid column: the hydrostatic density rises by 3 g_lb H_lb from the
   // surface to the bottom (fluid.md, "Body force"); H_lb = liquid depth along gravity in cells,
   // measured from the lattice (liquid and interface cells; along z without gravity on the
-  // liquid, for the speed estimate below). Collective.
-  const double glat =
-      std::sqrt(g_lat_[0] * g_lat_[0] + g_lat_[1] * g_lat_[1] + g_lat_[2] * g_lat_[2]);
+  // liquid, for the speed estimate below). Only gravity along walled axes builds a column (on a
+  // periodic axis the fluid starts uniform, build_lattice). Collective.
+  double gcol[3];
+  for (int d = 0; d < 3; ++d) gcol[d] = domain->periodicity[d] ? 0.0 : g_lat_[d];
+  const double glat = std::sqrt(gcol[0] * gcol[0] + gcol[1] * gcol[1] + gcol[2] * gcol[2]);
   double depth = 0.0; // H_lb
   {
-    const double gdir[3] = {glat > 0.0 ? g_lat_[0] / glat : 0.0,
-                            glat > 0.0 ? g_lat_[1] / glat : 0.0,
-                            glat > 0.0 ? g_lat_[2] / glat : 1.0};
+    const double gdir[3] = {glat > 0.0 ? gcol[0] / glat : 0.0, glat > 0.0 ? gcol[1] / glat : 0.0,
+                            glat > 0.0 ? gcol[2] / glat : 1.0};
     double ext[2] = {-HUGE_VAL, -HUGE_VAL}; // {max, -min} of the cell centres along gdir
     for (const lbfs::Block &b : impl_->fluid->blocks()) {
       const lbfs::Int3 e = b.extent(), o = b.offset();
