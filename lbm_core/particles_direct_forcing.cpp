@@ -34,6 +34,7 @@ void DirectForcing::set_particles(const SphereState *p, std::size_t n)
   }
   parts_.assign(p, p + n);
   loads_.assign(n, SphereLoad{});
+  stresslets_.assign(n, SphereStresslet{});
   interior_.assign(n, SphereLoad{});
   immersion_.assign(n, SphereImmersion{});
   prev_.clear();
@@ -75,6 +76,14 @@ const std::vector<SphereLoad> &DirectForcing::loads() const
     throw Error("lbfs::DirectForcing::loads: before_stream ran without after_stream (set both "
                 "StepHooks: the loads are summed after the kernel applied the forcing)");
   return loads_;
+}
+
+const std::vector<SphereStresslet> &DirectForcing::stresslets() const
+{
+  if (pending_)
+    throw Error("lbfs::DirectForcing::stresslets: before_stream ran without after_stream (set "
+                "both StepHooks: the stresslets are summed after the kernel applied the forcing)");
+  return stresslets_;
 }
 
 void DirectForcing::before_stream(Fluid &fluid)
@@ -234,6 +243,7 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
       dw[d] = p.omega[d] - prev_[k].omega[d];
     }
   SphereLoad load, inner;
+  SphereStresslet st;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const double *M = b.df_moments.data();
@@ -252,6 +262,8 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
       }
       cross(en.r, f, tq);
       for (int d = 0; d < 3; ++d) load.torque[d] += tq[d];
+      for (int a = 0; a < 3; ++a)
+        for (int d = 0; d < 3; ++d) st.s[3 * a + d] -= en.r[a] * f[d];
       if (interior) {
         // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
         double du[3];
@@ -266,6 +278,7 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
     }
   }
   loads_[k] = load;
+  stresslets_[k] = st;
   interior_[k] = inner;
 }
 

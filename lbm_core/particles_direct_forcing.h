@@ -73,6 +73,16 @@ struct SphereImmersion {
   double r[3] = {0, 0, 0};              // sum of r over all nodes inside
 };
 
+// First moment of one particle's node forces, S[3a + b] = -sum_nodes r_a F_b (lattice units;
+// r: node position relative to the centre, F: the node's force on the particle, the same
+// sum F_node as loads().force, without interior_loads() or buoyancy). Its symmetric part is the
+// hydrodynamic stresslet (compressive-positive: a uniform pressure p > 0 on a sphere of radius a
+// gives S = +p (4/3) pi a^3 I), its antisymmetric part the torque: S[3a+b] - S[3b+a] =
+// -eps_abc torque_c. Only interior nodes count: sum over processes like loads().
+struct SphereStresslet {
+  double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+};
+
 // Archimedes' force and torque on a sphere of volume `volume` (lattice units), in a liquid of
 // density rho0 under gravity g: -rho0 V (W/N) g, acting at the immersed part's centroid relative
 // to the lattice sphere's own (so a fully immersed sphere gets exactly no torque).
@@ -105,6 +115,8 @@ class DirectForcing : public Coupling {
 
   // Loads of the last step; throws if before_stream ran without its after_stream.
   const std::vector<SphereLoad> &loads() const;
+  // Stresslets of the last step (SphereStresslet), from the same node forces as loads().
+  const std::vector<SphereStresslet> &stresslets() const;
   // Interior-fluid momentum change of the last step (zero without set_previous_motion()).
   const std::vector<SphereLoad> &interior_loads() const { return interior_; }
   const std::vector<SphereImmersion> &immersion() const { return immersion_; }
@@ -130,6 +142,7 @@ class DirectForcing : public Coupling {
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
   std::vector<SphereLoad> loads_, interior_;
+  std::vector<SphereStresslet> stresslets_;
   std::vector<SphereState> prev_;    // empty: no interior loads
   std::vector<SphereImmersion> immersion_;
   std::vector<unsigned char> outside_;

@@ -55,6 +55,8 @@ constexpr int kOutOutside = 28;
 constexpr int kOutBuoyancy = 29; // 3: sum over coupled_group grains
 constexpr int kOutInterior = 32; // 3: sum over coupled_group grains
 constexpr int kImmersed = 8;     // per-atom values of lbfs::SphereImmersion
+// Per-atom array: force (3), torque (3), then the grains' stresslet xx yy zz xy xz yz (6).
+constexpr int kCols = 12;
 
 } // namespace
 
@@ -99,6 +101,7 @@ struct FixLBFSFreeSurface::Impl {
   // What the LB steps of one MD step sum for scatter_forces() (lattice units).
   struct StepSums {
     std::vector<double> bb_load, df_load, df_inner, df_immersed; // 6, 6, 6, kImmersed per body
+    std::vector<double> df_stress;                               // 6 per grain copy
     std::vector<unsigned char> outside;                          // per grain copy
     double wall[18] = {0};
     double umax = 0.0;
@@ -318,21 +321,24 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
-  size_peratom_cols = 6;
+  size_peratom_cols = kCols;
   peratom_freq = 1;
   restart_global = 1;
   restart_peratom = 1;
   restart_file = 1; // the lattice: fix_lb_freesurface_restart.cpp
-  comm_reverse = 6 + kImmersed;
+  comm_reverse = kCols + kImmersed;
   comm_forward = 6;
+  maxexchange = kCols + 6; // pack_exchange
   nevery = 1;
   zero_outputs();
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nmax; ++i)
-    for (int k = 0; k < 6; ++k) hforce_[i][k] = vprev_[i][k] = 0.0;
+  for (int i = 0; i < atom->nmax; ++i) {
+    for (int k = 0; k < kCols; ++k) hforce_[i][k] = 0.0;
+    for (int k = 0; k < 6; ++k) vprev_[i][k] = 0.0;
+  }
 
   compute_units();
 }
@@ -845,11 +851,12 @@ void FixLBFSFreeSurface::step_fluid()
   Impl::StepSums &sum = m.sums;
   sum.bb_load.assign(6 * nbb, 0.0);
   sum.df_load.assign(6 * ndf, 0.0);
+  sum.df_stress.assign(6 * ndf, 0.0);
   sum.df_inner.assign(physical_grains_ ? 6 * ndf : 0, 0.0);
   sum.df_immersed.assign(physical_grains_ ? kImmersed * ndf : 0, 0.0);
   sum.outside.assign(ndf, 0);
   std::vector<double> &bb_load = sum.bb_load, &df_load = sum.df_load, &df_inner = sum.df_inner,
-                      &df_immersed = sum.df_immersed;
+                      &df_immersed = sum.df_immersed, &df_stress = sum.df_stress;
   std::vector<lbfs::SphereState> df_prev;
   if (interior) { // the same copies as df_states, with last step's velocities (lattice units)
     df_prev = m.df_states;
@@ -910,6 +917,14 @@ void FixLBFSFreeSurface::step_fluid()
           df_load[6 * p + k] += ld[p].force[k];
           df_load[6 * p + 3 + k] += ld[p].torque[k];
         }
+      // Symmetric part of the stresslet, xx yy zz xy xz yz (the antisymmetric part is the
+      // torque already in df_load).
+      const auto &sl = m.suspension->stresslets();
+      static constexpr int kA[6] = {0, 1, 2, 0, 0, 1}, kB[6] = {0, 1, 2, 1, 2, 2};
+      for (std::size_t p = 0; p < ndf; ++p)
+        for (int k = 0; k < 6; ++k)
+          df_stress[6 * p + k] +=
+              0.5 * (sl[p].s[3 * kA[k] + kB[k]] + sl[p].s[3 * kB[k] + kA[k]]);
       if (physical_grains_) {
         const auto &in = m.suspension->interior_loads();
         const auto &im = m.suspension->immersion();
@@ -944,7 +959,8 @@ void FixLBFSFreeSurface::scatter_forces()
   const std::size_t nbb = m.bb_states.size(), ndf = m.df_states.size();
   Impl::StepSums &sum = m.sums;
   const std::vector<double> &bb_load = sum.bb_load, &df_load = sum.df_load,
-                            &df_inner = sum.df_inner, &df_immersed = sum.df_immersed;
+                            &df_inner = sum.df_inner, &df_immersed = sum.df_immersed,
+                            &df_stress = sum.df_stress;
   const std::vector<unsigned char> &outside_flag = sum.outside;
   const double *wall = sum.wall;
   const double umax = sum.umax;
@@ -952,7 +968,7 @@ void FixLBFSFreeSurface::scatter_forces()
   const double fs = f_scale_ / substeps_, ts = f_scale_ * dx_ / substeps_;
   const int nall = atom->nlocal + atom->nghost;
   for (int i = 0; i < nall; ++i)
-    for (int k = 0; k < 6; ++k) hforce_[i][k] = 0.0;
+    for (int k = 0; k < kCols; ++k) hforce_[i][k] = 0.0;
 
   // Direct forcing: this rank's nodes on owned and ghost copies, ghosts reverse-communicated.
   long long out_all = 0;
@@ -964,8 +980,10 @@ void FixLBFSFreeSurface::scatter_forces()
         hforce_[i][k] = df_load[6 * p + k] * fs;
         hforce_[i][3 + k] = df_load[6 * p + 3 + k] * ts;
       }
+      // Stresslet: force x length, like the torque.
+      for (int k = 0; k < 6; ++k) hforce_[i][6 + k] = df_stress[6 * p + k] * ts;
     }
-    reverse_width_ = 6;
+    reverse_width_ = kCols;
     if (physical_grains_) {
       // Interior-fluid momentum (per MD step) and the substep mean of the immersion sums.
       for (int i = 0; i < nall; ++i)
@@ -979,7 +997,7 @@ void FixLBFSFreeSurface::scatter_forces()
         for (int k = 0; k < kImmersed; ++k)
           immersed_[i][k] = df_immersed[kImmersed * p + k] / substeps_;
       }
-      reverse_width_ = 6 + kImmersed;
+      reverse_width_ = kCols + kImmersed;
     }
     comm->reverse_comm_fix(this, reverse_width_);
     if (physical_grains_) {
@@ -1295,33 +1313,35 @@ lbfs::Fluid &FixLBFSFreeSurface::fluid()
 
 void FixLBFSFreeSurface::grow_arrays(int nmax)
 {
-  memory->grow(hforce_, nmax, 6, "lb/freesurface:hforce");
+  memory->grow(hforce_, nmax, kCols, "lb/freesurface:hforce");
   memory->grow(vprev_, nmax, 6, "lb/freesurface:vprev");
   memory->grow(immersed_, nmax, kImmersed, "lb/freesurface:immersed");
-  for (int i = nmax_; i < nmax; ++i)
-    for (int k = 0; k < 6; ++k) hforce_[i][k] = vprev_[i][k] = 0.0;
+  for (int i = nmax_; i < nmax; ++i) {
+    for (int k = 0; k < kCols; ++k) hforce_[i][k] = 0.0;
+    for (int k = 0; k < 6; ++k) vprev_[i][k] = 0.0;
+  }
   nmax_ = nmax;
   array_atom = hforce_;
 }
 
 void FixLBFSFreeSurface::copy_arrays(int i, int j, int /*delflag*/)
 {
-  for (int k = 0; k < 6; ++k) hforce_[j][k] = hforce_[i][k];
+  for (int k = 0; k < kCols; ++k) hforce_[j][k] = hforce_[i][k];
   for (int k = 0; k < 6; ++k) vprev_[j][k] = vprev_[i][k];
 }
 
 int FixLBFSFreeSurface::pack_exchange(int i, double *buf)
 {
-  for (int k = 0; k < 6; ++k) buf[k] = hforce_[i][k];
-  for (int k = 0; k < 6; ++k) buf[6 + k] = vprev_[i][k];
-  return 12;
+  for (int k = 0; k < kCols; ++k) buf[k] = hforce_[i][k];
+  for (int k = 0; k < 6; ++k) buf[kCols + k] = vprev_[i][k];
+  return kCols + 6;
 }
 
 int FixLBFSFreeSurface::unpack_exchange(int nlocal, double *buf)
 {
-  for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = buf[k];
-  for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = buf[6 + k];
-  return 12;
+  for (int k = 0; k < kCols; ++k) hforce_[nlocal][k] = buf[k];
+  for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = buf[kCols + k];
+  return kCols + 6;
 }
 
 int FixLBFSFreeSurface::pack_restart(int i, double *buf)
@@ -1377,8 +1397,8 @@ int FixLBFSFreeSurface::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   for (int i = first; i < first + n; ++i) {
-    for (int k = 0; k < 6; ++k) buf[m++] = hforce_[i][k];
-    for (int k = 6; k < reverse_width_; ++k) buf[m++] = immersed_[i][k - 6];
+    for (int k = 0; k < kCols; ++k) buf[m++] = hforce_[i][k];
+    for (int k = kCols; k < reverse_width_; ++k) buf[m++] = immersed_[i][k - kCols];
   }
   return m;
 }
@@ -1387,14 +1407,14 @@ void FixLBFSFreeSurface::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 6; ++k) hforce_[list[i]][k] += buf[m++];
-    for (int k = 6; k < reverse_width_; ++k) immersed_[list[i]][k - 6] += buf[m++];
+    for (int k = 0; k < kCols; ++k) hforce_[list[i]][k] += buf[m++];
+    for (int k = kCols; k < reverse_width_; ++k) immersed_[list[i]][k - kCols] += buf[m++];
   }
 }
 
 double FixLBFSFreeSurface::memory_usage()
 {
-  double bytes = (6.0 + 6.0 + kImmersed) * sizeof(double) * nmax_;
+  double bytes = (kCols + 6.0 + kImmersed) * sizeof(double) * nmax_;
   if (impl_ && impl_->fluid)
     for (const lbfs::Block &b : impl_->fluid->blocks())
       bytes += static_cast<double>(b.ncells()) * (2 * 19 + 1 + 1 + 4 + 4) * sizeof(double);

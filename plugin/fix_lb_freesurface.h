@@ -109,7 +109,7 @@ class FixLBFSFreeSurface : public Fix {
   double **vprev_ = nullptr;  // per-atom v, omega of the last fluid step (interior fluid)
   double **immersed_ = nullptr; // per-atom node sums of lbfs::SphereImmersion (transient)
   bool vprev_valid_ = false;  // vprev_ holds the velocities of a previous step
-  int reverse_width_ = 6;     // values per atom in the reverse communication
+  int reverse_width_ = 12;    // values per atom in the reverse communication
   int nmax_ = 0;
   std::vector<double> restart_state_;  // the record read by restart(), until restore_state()
   std::string lattice_file_;           // its side file

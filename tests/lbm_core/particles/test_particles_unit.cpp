@@ -302,5 +302,111 @@ TEST(ParticlesUnit, DirectForcingSkipsGasAndFlagsSurfaceParticles)
   EXPECT_NEAR(df.loads()[1].force[0], 19 * 0.01, 1e-12);
 }
 
+// Node sums of a sphere's node set (|r| < R, periodic minimum image), enumerated here
+// independently of DirectForcing: R1_a = sum r_a, R2_ab = sum r_a r_b.
+struct NodeMoments {
+  double r1[3] = {0, 0, 0};
+  double r2[3][3] = {};
+};
+NodeMoments node_moments(const SphereState &s, Int3 size)
+{
+  NodeMoments m;
+  for (int z = 0; z < size.z; ++z)
+    for (int y = 0; y < size.y; ++y)
+      for (int x = 0; x < size.x; ++x) {
+        const int g[3] = {x, y, z};
+        double r[3], rr = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          r[d] = particles::displacement(g[d], s.x[d], size[d], true);
+          rr += r[d] * r[d];
+        }
+        if (!(rr < s.radius * s.radius)) continue;
+        for (int a = 0; a < 3; ++a) {
+          m.r1[a] += r[a];
+          for (int b = 0; b < 3; ++b) m.r2[a][b] += r[a] * r[b];
+        }
+      }
+  return m;
+}
+
+// Rigid motion in fluid at rest (first step: u_f = 0 exactly), so F_node = -rho (U + omega x r)
+// and S_ab = -sum r_a F_b = rho (R1_a U_b + eps_bcd omega_c R2_ad): hand-computed from the node
+// set. A rigid rotation has no symmetric part beyond what the off-centre R1 gives; the
+// antisymmetric part is minus the torque, S_ab - S_ba = -eps_abc T_c, on 2 blocks.
+TEST(ParticlesUnit, DirectForcingStressletOfRigidMotionInFluidAtRest)
+{
+  FluidParams p;
+  p.tau = 0.8;
+  const double rho = 1.03;
+  const Int3 size{18, 16, 16};
+  auto fluid = Fluid::make_local(box(size.x, size.y, size.z, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p, {2, 1, 1});
+  fluid->initialize([&](Int3) { CellInit c; c.rho = rho; return c; });
+  SphereState s = sphere_at(8.7, 8.2, 7.6, 3.4);
+  const double U[3] = {0.01, -0.004, 0.007}, w[3] = {0.002, -0.003, 0.0015};
+  for (int d = 0; d < 3; ++d) {
+    s.v[d] = U[d];
+    s.omega[d] = w[d];
+  }
+  DirectForcing df(*fluid);
+  df.set_particles(&s, 1);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
+  LiquidStepper st(*fluid, h);
+  st.step();
+  const NodeMoments m = node_moments(s, size);
+  const double eps[3][3][3] = {{{0, 0, 0}, {0, 0, 1}, {0, -1, 0}},
+                               {{0, 0, -1}, {0, 0, 0}, {1, 0, 0}},
+                               {{0, 1, 0}, {-1, 0, 0}, {0, 0, 0}}};
+  const SphereStresslet &S = df.stresslets()[0];
+  const SphereLoad &L = df.loads()[0];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double e = rho * m.r1[a] * U[b];
+      for (int c = 0; c < 3; ++c)
+        for (int d = 0; d < 3; ++d) e += rho * eps[b][c][d] * w[c] * m.r2[a][d];
+      // Round-off of ~150 node terms of size ~0.03 each.
+      EXPECT_NEAR(S.s[3 * a + b], e, 1e-13) << a << b;
+      double anti = 0.0;
+      for (int c = 0; c < 3; ++c) anti -= eps[a][b][c] * L.torque[c];
+      EXPECT_NEAR(S.s[3 * a + b] - S.s[3 * b + a], anti, 1e-13) << a << b;
+    }
+  EXPECT_GT(std::abs(S.s[1] - S.s[3]), 1e-3);    // the rotation part is there at all
+}
+
+// A fixed sphere in a linear shear u = gamma y x (fluid initialised at equilibrium; one step):
+// streaming an equilibrium with a linear field gives u_f = u at every node to O(gamma^2 r)
+// (the third velocity moments vanish; the quadratic term leaves ~9 w c^4 gamma^2 y), so
+// F_node = rho gamma y x and S = -rho M gamma e_y (x) e_x with M = sum y^2: S_yx = -rho M gamma,
+// all else ~0. Its symmetric part -rho M E (E_xy = gamma/2) has zero trace. Tolerance 1e-4
+// relative: the O(gamma) = 1e-5 relative quadratic terms, with a factor 10 of margin.
+TEST(ParticlesUnit, DirectForcingStressletOfFixedSphereInShear)
+{
+  FluidParams p;
+  p.tau = 0.9;
+  const Int3 size{16, 16, 16};
+  const double gamma = 1e-5;
+  auto fluid = Fluid::make_local(box(size.x, size.y, size.z, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  fluid->initialize([&](Int3 g) {
+    CellInit c;
+    c.u = {gamma * (g.y - 8.0), 0.0, 0.0};
+    return c;
+  });
+  SphereState s = sphere_at(8.0, 8.0, 8.0, 3.0);
+  DirectForcing df(*fluid);
+  df.set_particles(&s, 1);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
+  LiquidStepper st(*fluid, h);
+  st.step();
+  const double M = node_moments(s, size).r2[1][1];
+  const double ref = M * gamma;
+  const SphereStresslet &S = df.stresslets()[0];
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(S.s[k], k == 3 ? -ref : 0.0, 1e-4 * ref) << k;
+  EXPECT_NEAR(S.s[0] + S.s[4] + S.s[8], 0.0, 1e-4 * ref);
+  EXPECT_NEAR(df.loads()[0].torque[2], -ref, 1e-4 * ref);
+}
+
 }    // namespace
 }    // namespace lbfs::test
