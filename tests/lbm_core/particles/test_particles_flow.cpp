@@ -204,5 +204,66 @@ TEST(ParticlesArchimedes, CoarseSpherePiercingSurface)
   EXPECT_LT(r.mass_drift, 1e-14);
 }
 
+// Batchelor: a rigid sphere in a linear flow of rate of strain E has the stresslet
+// (20/3) pi mu a^3 E whether it rotates or not (rotation only changes the torque,
+// 8 pi mu a^3 (Omega - omega)); in the compressive-positive sign of stresslets() that is
+// S = -(20/3) pi mu a_h^3 E. Plane Couette u = gamma y x between two moving-solid plates
+// (periodic x, z), a fixed non-rotating direct-forced sphere a = 3 in the middle, tau = 1.2,
+// a_h = 2.578 (measured by ParticlesDrag.DirectForcedSphereHasimoto for the same a and tau).
+// Started from the linear profile, run until steady. Expected: sym S_xy = -(10/3) pi mu a_h^3
+// gamma, the diagonal and xz, yz ~0 (2 % of S_xy). Tolerance 5 % (measured -0.15 %): the
+// walls at 4 a (stresslet correction ~ (a/h)^3 = 1.6 % each) and the periodic images at 8 a
+// (volume fraction 0.8 %, an O(phi) change of the local strain), plus the a_h of the drag
+// calibration used for a different moment. The nominal a = 3 would be 58 % off. (The torque
+// is not checked here: with the drag's a_h it reads 13 % above 4 pi mu a_h^3 gamma.)
+TEST(ParticlesStresslet, FixedSphereInCouetteMatchesBatchelor)
+{
+  FluidParams p;
+  p.tau = 1.2;
+  const int L = 24, Ly = L + 2;
+  const double U = 0.01, H = Ly - 2.0, gamma = 2 * U / H, yc = 0.5 + H / 2;
+  const double mu = (p.tau - 0.5) / 3.0, ah = 2.578;
+  auto fluid = Fluid::make_local(box(L, Ly, L, FaceType::kPeriodic, FaceType::kPeriodic, FaceType::kPeriodic), p);
+  fluid->enable_moving_solids();
+  for (Block &b : fluid->blocks()) {
+    const Int3 e = b.extent(), o = b.offset();
+    for (int z = 0; z < e.z; ++z)
+      for (int y = 0; y < e.y; ++y)
+        for (int x = 0; x < e.x; ++x) {
+          const std::size_t c = b.index(x, y, z);
+          b.solid_velocity[c] = o.y + y == 0 ? -U : U;    // plates at y = 0 and Ly - 1
+        }
+  }
+  fluid->initialize([&](Int3 g) {
+    CellInit c;
+    c.type = g.y == 0 || g.y == Ly - 1 ? kMovingSolid : kLiquid;
+    c.u = {gamma * (g.y - yc), 0.0, 0.0};
+    return c;
+  });
+  SphereState sp = sphere_at(L / 2.0, yc, L / 2.0, 3.0);
+  DirectForcing df(*fluid);
+  df.set_particles(&sp, 1);
+  StepHooks h;
+  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
+  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
+  LiquidStepper st(*fluid, h);
+  auto sxy = [&]() { const double *s = df.stresslets()[0].s; return 0.5 * (s[1] + s[3]); };
+  double prev = 0.0;
+  int steps = 0;
+  // At least L^2/nu = 2500 steps (the walls' disturbance), then steady to 1e-4 per 200 steps.
+  for (; steps < 6000; steps += 200) {
+    for (int k = 0; k < 200; ++k) st.step();
+    if (steps >= 2400 && std::abs(sxy() - prev) < 1e-4 * std::abs(prev)) break;
+    prev = sxy();
+  }
+  const double *s = df.stresslets()[0].s;
+  const double ref = -10.0 / 3.0 * M_PI * mu * ah * ah * ah * gamma;
+  std::printf("[ stresslet ] %d steps: S_xy %.5e Batchelor %.5e (%.2f %%), diag %.2e %.2e %.2e\n", steps,
+              sxy(), ref, 100 * (sxy() / ref - 1), s[0], s[4], s[8]);
+  ASSERT_LT(steps, 6000) << "not steady";
+  EXPECT_NEAR(sxy() / ref, 1.0, 0.05);
+  for (int k : {0, 4, 8, 2, 5}) EXPECT_LT(std::abs(s[k]), 0.02 * std::abs(ref)) << k;
+}
+
 }    // namespace
 }    // namespace lbfs::test
