@@ -240,3 +240,42 @@ TEST(FixLBCoupling, MdSubstepsKeepTheFluidStep)
   EXPECT_NEAR(u[1] / u[0], 1.0, 5e-3);
   EXPECT_NEAR(steps[1] / steps[0], 1.0, 1e-12);
 }
+
+// Per-atom columns 7-12 (stresslet) in LAMMPS units: a grain translating at U through liquid at
+// rest (periodic box, no gravity, convention authors: the node forcing alone). In the first
+// fluid step u_f = 0 at every node, so each node inside the grain pushes on it with
+// F = -rho_f dx^3 U / dt, and S = -sum r (x) F = rho_f dx^3 / dt (sum r) (x) U with r the node
+// positions (cell centres boxlo + (i + 1/2) dx) relative to the centre, enumerated here; the
+// grain sits off the lattice so sum r != 0. Columns 1-3 give N of those forces. Round-off only.
+TEST(FixLBCoupling, StressletColumnsOfTranslatingGrain)
+{
+  Instance lmp;
+  const double dx = 0.2, dt = 1e-3, c[3] = {1.53, 1.47, 1.61}, a = 0.5, U[3] = {0.1, -0.05, 0.08};
+  lmp.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p p",
+            "region box block 0 3 0 3 0 3", "create_box 1 box", "timestep 1e-3",
+            "create_atoms 1 single 1.53 1.47 1.61", "set atom 1 diameter 1.0 density 1.0",
+            "group g id 1", "velocity g set 0.1 -0.05 0.08",
+            "fix lb all lb/freesurface dx 0.2 tau 1.2 density 1.0 gravity 0 0 0 coupled_group g "
+            "convention authors",
+            "run 1"});    // no integrator: the grain stays at c with velocity U
+  double r1[3] = {0, 0, 0};
+  int n = 0;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j)
+      for (int k = 0; k < 15; ++k) {
+        const double r[3] = {(i + 0.5) * dx - c[0], (j + 0.5) * dx - c[1], (k + 0.5) * dx - c[2]};
+        if (!(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < a * a)) continue;
+        ++n;
+        for (int d = 0; d < 3; ++d) r1[d] += r[d];
+      }
+  auto **h = static_cast<double **>(lammps_extract_fix(lmp.handle, "lb", 1, 2, 0, 0));
+  ASSERT_NE(h, nullptr);
+  const double q = 1.0 * dx * dx * dx / dt;
+  const int A[6] = {0, 1, 2, 0, 0, 1}, B[6] = {0, 1, 2, 1, 2, 2};
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(h[0][d], -q * n * U[d], 1e-9 * q * n * 0.1) << d;
+  for (int k = 0; k < 6; ++k) {
+    const double want = 0.5 * q * (r1[A[k]] * U[B[k]] + r1[B[k]] * U[A[k]]);
+    EXPECT_NEAR(h[0][6 + k], want, 1e-9 * q * 0.1 * a) << "column " << 7 + k;
+  }
+  EXPECT_GT(std::abs(r1[0]) + std::abs(r1[1]) + std::abs(r1[2]), 0.1 * a);    // off-lattice
+}
