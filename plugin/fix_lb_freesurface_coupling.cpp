@@ -1,7 +1,7 @@
 /* ----------------------------------------------------------------------
    LBFS: fix lb/freesurface, the coupled step: post_force reads gather bodies -> fluid steps ->
-   scatter forces; buoyancy and the interior-fluid term of the grains; the per-atom state
-   (hydrodynamic force, previous velocities) that migrates with the atoms and is restarted.
+   scatter forces; buoyancy and the interior-fluid term of the grains. The per-atom state they
+   use lives in fix_lb_freesurface_atoms.cpp.
 ------------------------------------------------------------------------- */
 
 #include "fix_lb_freesurface.h"
@@ -305,14 +305,7 @@ void FixLBFSFreeSurface::scatter_forces()
       }
   }
 
-  double **f = atom->f;
-  double **torque = atom->torque;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; ++i) {
-    for (int k = 0; k < 3; ++k) f[i][k] += hforce_[i][k];
-    if (torque)
-      for (int k = 0; k < 3; ++k) torque[i][k] += hforce_[i][3 + k];
-  }
+  apply_hydro_forces();
 
   const lbfs::StepStats &st = m.stepper->stats();
   // Wall forces: mean over the substeps of this MD step, in LAMMPS force units.
@@ -531,119 +524,4 @@ void FixLBFSFreeSurface::check_body_speed(double u, bool at_setup)
                      u, u * std::sqrt(3.0), max_speed_, update->ntimestep);
     speed_warned_ = true;
   }
-}
-
-/* ----------------------------------------------------------------------
-   per-atom hydrodynamic force and torque: stored with the atoms (exchange, restart) so that
-   a continued run applies the last step's forces in its first half-kick
-------------------------------------------------------------------------- */
-
-void FixLBFSFreeSurface::grow_arrays(int nmax)
-{
-  memory->grow(hforce_, nmax, kCols, "lb/freesurface:hforce");
-  memory->grow(vprev_, nmax, 6, "lb/freesurface:vprev");
-  memory->grow(immersed_, nmax, kImmersed, "lb/freesurface:immersed");
-  for (int i = nmax_; i < nmax; ++i) {
-    for (int k = 0; k < kCols; ++k) hforce_[i][k] = 0.0;
-    for (int k = 0; k < 6; ++k) vprev_[i][k] = 0.0;
-  }
-  nmax_ = nmax;
-  array_atom = hforce_;
-}
-
-void FixLBFSFreeSurface::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int k = 0; k < kCols; ++k) hforce_[j][k] = hforce_[i][k];
-  for (int k = 0; k < 6; ++k) vprev_[j][k] = vprev_[i][k];
-}
-
-int FixLBFSFreeSurface::pack_exchange(int i, double *buf)
-{
-  for (int k = 0; k < kCols; ++k) buf[k] = hforce_[i][k];
-  for (int k = 0; k < 6; ++k) buf[kCols + k] = vprev_[i][k];
-  return kCols + 6;
-}
-
-int FixLBFSFreeSurface::unpack_exchange(int nlocal, double *buf)
-{
-  for (int k = 0; k < kCols; ++k) hforce_[nlocal][k] = buf[k];
-  for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = buf[kCols + k];
-  return kCols + 6;
-}
-
-int FixLBFSFreeSurface::pack_restart(int i, double *buf)
-{
-  buf[0] = 13; // LAMMPS convention: first value = count including itself
-  for (int k = 0; k < 6; ++k) buf[1 + k] = hforce_[i][k];
-  for (int k = 0; k < 6; ++k) buf[7 + k] = vprev_[i][k];
-  return 13;
-}
-
-void FixLBFSFreeSurface::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
-  const int count = static_cast<int>(extra[nlocal][m++]);
-  for (int k = 0; k < 6; ++k) hforce_[nlocal][k] = extra[nlocal][m++];
-  // Older files (7 values) hold no previous velocities: setup() takes the current ones.
-  if (count >= 13) {
-    for (int k = 0; k < 6; ++k) vprev_[nlocal][k] = extra[nlocal][m++];
-    vprev_valid_ = true;
-  }
-}
-
-int FixLBFSFreeSurface::size_restart(int /*nlocal*/)
-{
-  return 13;
-}
-
-int FixLBFSFreeSurface::maxsize_restart()
-{
-  return 13;
-}
-
-// Forward: the previous velocities of the ghosts' owners (a ghost copy may hold the nodes).
-int FixLBFSFreeSurface::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
-                                          int * /*pbc*/)
-{
-  int m = 0;
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 6; ++k) buf[m++] = vprev_[list[i]][k];
-  return m;
-}
-
-void FixLBFSFreeSurface::unpack_forward_comm(int n, int first, double *buf)
-{
-  int m = 0;
-  for (int i = first; i < first + n; ++i)
-    for (int k = 0; k < 6; ++k) vprev_[i][k] = buf[m++];
-}
-
-int FixLBFSFreeSurface::pack_reverse_comm(int n, int first, double *buf)
-{
-  int m = 0;
-  for (int i = first; i < first + n; ++i) {
-    for (int k = 0; k < kCols; ++k) buf[m++] = hforce_[i][k];
-    for (int k = kCols; k < reverse_width_; ++k) buf[m++] = immersed_[i][k - kCols];
-  }
-  return m;
-}
-
-void FixLBFSFreeSurface::unpack_reverse_comm(int n, int *list, double *buf)
-{
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < kCols; ++k) hforce_[list[i]][k] += buf[m++];
-    for (int k = kCols; k < reverse_width_; ++k) immersed_[list[i]][k - kCols] += buf[m++];
-  }
-}
-
-double FixLBFSFreeSurface::memory_usage()
-{
-  double bytes = (kCols + 6.0 + kImmersed) * sizeof(double) * nmax_;
-  if (impl_ && impl_->fluid)
-    for (const lbfs::Block &b : impl_->fluid->blocks())
-      bytes += static_cast<double>(b.ncells()) * (2 * 19 + 1 + 1 + 4 + 4) * sizeof(double);
-  return bytes;
 }

@@ -4,7 +4,8 @@
      fix_lb_freesurface.cpp           keywords, units, init, outputs, extract
      fix_lb_freesurface_lattice.cpp   the lattice on LAMMPS's processor grid, setup printout
      fix_lb_freesurface_coupling.cpp  the coupled step (gather bodies, fluid steps, scatter
-                                      forces) and the per-atom state that travels with atoms
+                                      forces)
+     fix_lb_freesurface_atoms.cpp     the per-atom state that travels with the atoms
      fix_lb_freesurface_restart.cpp   restart files
 ------------------------------------------------------------------------- */
 

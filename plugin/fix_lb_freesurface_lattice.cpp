@@ -361,22 +361,19 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
   // full immersion (their centre cells are liquid) instead of no force at all.
   if (physical_grains_ && coupled_bit_) {
     if (!vprev_valid_) remember_grain_motion();
-    if (lb_steps_ == 0)
+    if (lb_steps_ == 0) {
+      lbfs::SphereImmersion full; // one node, fully immersed, at the centre
+      full.weight = full.nodes = 1.0;
       for (int i = 0; i < atom->nlocal; ++i)
         if (atom->mask[i] & coupled_bit_) {
           const double vol = 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
-          for (int k = 0; k < 3; ++k) hforce_[i][k] = -rho_f_ * vol * gravity_[k];
+          const lbfs::SphereLoad b = lbfs::buoyancy_load(full, vol, rho_f_, gravity_);
+          for (int k = 0; k < 3; ++k) hforce_[i][k] = b.force[k];
         }
+    }
   }
 
   // Hydrodynamic forces of the last step act again in the first half-kick of this run, as
   // they would have in an uninterrupted run.
-  double **f = atom->f;
-  double **torque = atom->torque;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; ++i) {
-    for (int k = 0; k < 3; ++k) f[i][k] += hforce_[i][k];
-    if (torque)
-      for (int k = 0; k < 3; ++k) torque[i][k] += hforce_[i][3 + k];
-  }
+  apply_hydro_forces();
 }
