@@ -23,17 +23,26 @@ inline SphereState sphere_at(double x, double y, double z, double r)
   return s;
 }
 
-// M = sum_liquid rho + sum_interface m + pool with compensated (Neumaier) summation, so that the
-// measurement itself is exact to ~1e-16 relative (the plain running sums of Fluid::total_mass
-// carry ~1e-12 relative rounding that depends on the PDF values, not on mass changes).
+// Compensated (Neumaier) sum, so that a measurement is exact to ~1e-16 relative.
+struct CompensatedSum {
+  double s = 0.0, c = 0.0;
+  void add(double v)
+  {
+    const double t = s + v;
+    c += std::abs(s) >= std::abs(v) ? (s - t) + v : (v - t) + s;
+    s = t;
+  }
+  double value() const { return s + c; }
+};
+
+// M = sum_liquid rho + sum_interface m + pool, compensated (the plain running sums of
+// Fluid::total_mass carry ~1e-12 relative rounding that depends on the PDF values, not on mass
+// changes).
 inline double compensated_mass(Fluid &fluid)
 {
-  double sum = fluid.excess_pool(), comp = 0.0;
-  auto add = [&](double v) {
-    const double t = sum + v;
-    comp += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
-    sum = t;
-  };
+  CompensatedSum sum;
+  sum.add(fluid.excess_pool());
+  auto add = [&](double v) { sum.add(v); };
   for (const Block &b : fluid.blocks()) {
     const Int3 e = b.extent();
     for (int z = 0; z < e.z; ++z)
@@ -47,7 +56,7 @@ inline double compensated_mass(Fluid &fluid)
           }
         }
   }
-  return sum + comp;
+  return sum.value();
 }
 
 // Hasimoto / Sangani & Acrivos drag factor of a simple cubic array (fluid.md).

@@ -11,17 +11,7 @@
 namespace lbfs::test {
 namespace {
 
-// Compensated (Neumaier) sum, so the measurement itself is exact to ~1e-16 relative.
-struct Sum {
-  double s = 0.0, c = 0.0;
-  void add(double v)
-  {
-    const double t = s + v;
-    c += std::abs(s) >= std::abs(v) ? (s - t) + v : (v - t) + s;
-    s = t;
-  }
-  double value() const { return s + c; }
-};
+using Sum = CompensatedSum;
 
 // Momentum sum_i f_i c_i of the liquid (the post-collision PDFs the next step streams).
 std::array<double, 3> fluid_momentum(Fluid &fluid)
