@@ -23,9 +23,7 @@ TEST(ParticlesMass, MovingSphereInLiquidConservesMass)
   MovingSpheres bb(*fluid);
   bb.set_spheres(s);
   bb.place(*fluid);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&bb});
   const double m0 = compensated_mass(*fluid), m0_plain = fluid->total_mass();
   long long covered = 0, uncovered = 0;
   double drift = 0.0, drift_plain = 0.0;
@@ -163,9 +161,7 @@ TEST(ParticlesAddedMass, DenseSphereStartsAtTwoThirdsG)
   const double vol = static_cast<double>(bb.solid_cells(0));
   const double rho_s = 4.0, g = 1e-5;
   const double mass = rho_s * vol;
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&bb});
   std::vector<double> t, v;
   for (int k = 0; k < 60; ++k) {
     bb.set_spheres(s);
@@ -243,10 +239,7 @@ TEST(ParticlesStresslet, FixedSphereInCouetteMatchesBatchelor)
   SphereState sp = sphere_at(L / 2.0, yc, L / 2.0, 3.0);
   DirectForcing df(*fluid);
   df.set_particles(&sp, 1);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
-  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&df});
   auto sxy = [&]() { const double *s = df.stresslets()[0].s; return 0.5 * (s[1] + s[3]); };
   double prev = 0.0;
   int steps = 0;

@@ -56,9 +56,7 @@ TEST(ParticlesMomentum, ClosedBoxFluidPlusBodyConserved)
   MovingSpheres bb(*fluid);
   bb.set_spheres(s);
   bb.place(*fluid);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&bb});
   const std::array<double, 3> p0 = fluid_momentum(*fluid);
   double total0[3], wall[3] = {0, 0, 0};
   for (int d = 0; d < 3; ++d) total0[d] = p0[d] + mass * s[0].v[d];
@@ -111,9 +109,7 @@ PulledSphere pull_sphere(double rho_s, double tau, bool implicit, int steps, dou
   MovingSpheres bb(*fluid);
   bb.set_spheres(s);
   bb.place(*fluid);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&bb});
   std::vector<SphereResponse> resp(1);
   resp[0].mass = implicit ? mass : 0.0;
   resp[0].inertia = inertia;

@@ -94,9 +94,7 @@ TEST(ParticlesUnit, LoadsMatchKernelSolidForceAndDecomposition)
     MovingSpheres bb(*fluid);
     bb.set_spheres(s);
     bb.place(*fluid);
-    StepHooks h;
-    h.before_stream = [&](Fluid &f) { bb.before_stream(f); };
-    LiquidStepper st(*fluid, h);
+    LiquidStepper st(*fluid, Couplings{&bb});
     for (int k = 0; k < 5; ++k) {
       for (SphereState &q : s)
         for (int d = 0; d < 3; ++d) q.x[d] += q.v[d];
@@ -162,10 +160,7 @@ TEST(ParticlesUnit, DirectForcingNewtonThirdLaw)
   s[2].v[0] = -0.02;
   DirectForcing df(*fluid);
   df.set_particles(s);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
-  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&df});
   auto momentum = [&]() {
     std::array<double, 3> m{0, 0, 0};
     for (const Block &b : fluid->blocks()) {
@@ -226,10 +221,7 @@ TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
   sp.omega[2] = 0.004;
   DirectForcing df(*fluid);
   df.set_particles(&sp, 1);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
-  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&df});
   st.step();
   const Block &b = fluid->blocks()[0];
   const std::size_t n = b.ncells();
@@ -349,10 +341,7 @@ TEST(ParticlesUnit, DirectForcingStressletOfRigidMotionInFluidAtRest)
   }
   DirectForcing df(*fluid);
   df.set_particles(&s, 1);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
-  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&df});
   st.step();
   const NodeMoments m = node_moments(s, size);
   const double eps[3][3][3] = {{{0, 0, 0}, {0, 0, 1}, {0, -1, 0}},
@@ -395,10 +384,7 @@ TEST(ParticlesUnit, DirectForcingStressletOfFixedSphereInShear)
   SphereState s = sphere_at(8.0, 8.0, 8.0, 3.0);
   DirectForcing df(*fluid);
   df.set_particles(&s, 1);
-  StepHooks h;
-  h.before_stream = [&](Fluid &f) { df.before_stream(f); };
-  h.after_stream = [&](Fluid &f) { df.after_stream(f); };
-  LiquidStepper st(*fluid, h);
+  LiquidStepper st(*fluid, Couplings{&df});
   st.step();
   const double M = node_moments(s, size).r2[1][1];
   const double ref = M * gamma;
