@@ -35,11 +35,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     extra = [c for c in a.extra.split(",") if c]
     try:
-        files = la.expand(a.files)
-        aIs = la.per_file(a.aI, len(files), "--aI")
-        labels = a.labels.split(",") if a.labels else [os.path.basename(f) for f in files]
-        if len(labels) != len(files):
-            raise ValueError(f"--labels: {len(labels)} labels for {len(files)} files")
+        files, aIs, labels = la.runs_from_args(a.files, a.aI, a.labels)
         runs = []
         for f, aI in zip(files, aIs):
             d = la.read_series(f, NEED + tuple(extra))

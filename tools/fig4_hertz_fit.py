@@ -96,9 +96,7 @@ def main(argv=None):
     ap.add_argument("-o", "--out", default="fig4.png", help="figure (png, pdf, svg)")
     a = ap.parse_args(argv)
     try:
-        files = la.expand(a.files)
-        aIs = la.per_file(a.aI, len(files), "--aI")
-        labels = a.labels.split(",") if a.labels else [os.path.basename(f) for f in files]
+        files, aIs, labels = la.runs_from_args(a.files, a.aI, a.labels)
         runs, full = [], []
         for f, aI in zip(files, aIs):
             aI = la.impactor_radius(f, aI)

@@ -230,3 +230,13 @@ def per_file(values, n, what):
     if len(v) != n:
         raise ValueError(f"{what}: {len(v)} values for {n} files")
     return v
+
+
+def runs_from_args(files, aI, labels):
+    """The time series of a figure command: (files, a_I per file, legend label per file)."""
+    files = expand(files)
+    aIs = per_file(aI, len(files), "--aI")
+    names = labels.split(",") if labels else [os.path.basename(f) for f in files]
+    if len(names) != len(files):
+        raise ValueError(f"--labels: {len(names)} labels for {len(files)} files")
+    return files, aIs, names
