@@ -211,11 +211,11 @@ INSTANTIATE_TEST_SUITE_P(Densities, AddedMassAtDensity, ::testing::Values(1.0, 4
 // the hydrodynamic forces are held in between, so a run with Delta t_MD = 1e-3/4 and
 // md_substeps 4 sees the same lattice (same tau, same lattice gravity) as a run with Delta t =
 // 1e-3: the terminal velocity of the periodic settling set-up must agree to 0.5 % (the MD
-// integration of a grain at Re 0.03 differs only at O(Delta t)), and the fix must report the
-// same LB step.
+// integration of a grain at Re 0.03 differs only at O(Delta t)); the fluid mass (lattice units
+// x rho_f dx^3) is the same in both, i.e. the same lattice was built.
 TEST(FixLBCoupling, MdSubstepsKeepTheFluidStep)
 {
-  double u[2] = {0, 0}, steps[2] = {0, 0};
+  double u[2] = {0, 0}, mass[2] = {0, 0};
   for (int n : {1, 4}) {
     Instance lmp;
     const double dt = 1e-3 / n;
@@ -232,13 +232,13 @@ TEST(FixLBCoupling, MdSubstepsKeepTheFluidStep)
                   " v_vz f_lb[3]",
               "run " + std::to_string(2000 * n)});
     u[n == 4] = lmp.fixv("av", 1);
-    steps[n == 4] = lmp.fixv("lb", 25); // fluid mass (conserved in both)
+    mass[n == 4] = lmp.fixv("lb", 25); // the same liquid in both runs
   }
   std::printf("[ md_substeps ] U(1) %.6f U(4) %.6f (%.3f %%)\n", u[0], u[1],
               100.0 * (u[1] / u[0] - 1.0));
   EXPECT_LT(u[0], -0.1);
   EXPECT_NEAR(u[1] / u[0], 1.0, 5e-3);
-  EXPECT_NEAR(steps[1] / steps[0], 1.0, 1e-12);
+  EXPECT_NEAR(mass[1] / mass[0], 1.0, 1e-12);
 }
 
 // Per-atom columns 7-12 (stresslet) in LAMMPS units: a grain translating at U through liquid at
