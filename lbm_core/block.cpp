@@ -31,12 +31,13 @@ Block::Block(const DomainSpec &domain, Int3 offset, Int3 extent)
   sx_ = (extent.x + kPadX + 1 + 7) / 8 * 8;    // room for the +x ghost, multiple of 8
   sy_ = extent.y + 2;
   sz_ = extent.z + 2;
-  n_ = static_cast<std::size_t>(sx_) * sy_ * sz_;
+  shift_ = 2 * static_cast<std::size_t>(sx_) * sy_;    // a multiple of 8: rows stay aligned
+  n_ = static_cast<std::size_t>(sx_) * sy_ * sz_ + shift_;
   for (int i = 0; i < d3q19::kQ; ++i)
     nb_[i] = d3q19::kCx[i] + static_cast<std::ptrdiff_t>(sx_) *
                                  (d3q19::kCy[i] + static_cast<std::ptrdiff_t>(sy_) * d3q19::kCz[i]);
-  f_[0].assign(d3q19::kQ * n_, 0.0);
-  f_[1].assign(d3q19::kQ * n_, 0.0);
+  // + shift_: a whole-array view of the shifted grid stays inside the allocation.
+  f_.assign(d3q19::kQ * n_ + shift_, 0.0);
   flags.assign(n_, kGas);
   fill.assign(n_, 0.0);
   mass.assign(n_, 0.0);

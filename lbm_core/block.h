@@ -44,7 +44,9 @@ class Block {
   Int3 offset() const { return offset_; }
   Int3 extent() const { return extent_; }
   Int3 stride_extent() const { return {sx_, sy_, sz_}; }    // row length includes padding
-  std::size_t ncells() const { return n_; }    // including ghosts
+  // Index range of every per-cell field: ghosts and rows' padding included, and two planes at the
+  // end that hold no cell (the PDF grids' shift, see pdf()).
+  std::size_t ncells() const { return n_; }
 
   // Local coordinates run from -1 to extent (ghosts included). Rows are padded so that x = 0
   // of every row is 64-byte aligned (kPadX cells before it, row length a multiple of 8): the
@@ -73,13 +75,22 @@ class Block {
     return x >= 0 && y >= 0 && z >= 0 && x < extent_.x && y < extent_.y && z < extent_.z;
   }
 
-  // PDFs: two grids; cur() holds the post-collision state of the last step.
-  double *pdf() { return f_[cur_].data(); }
-  const double *pdf() const { return f_[cur_].data(); }
-  double *pdf_next() { return f_[1 - cur_].data(); }
-  void swap_pdf() { cur_ = 1 - cur_; }
-  double &f(int i, std::size_t n) { return f_[cur_][i * n_ + n]; }
-  double f(int i, std::size_t n) const { return f_[cur_][i * n_ + n]; }
+  // PDFs: one array holding two overlapping grids (the compressed grid of Pohl et al. 2003):
+  // component i of cell n lives at i * ncells() + n + shift, with shift 0 or pdf_shift(), and
+  // pdf() holds the post-collision state of the last step. pdf_next() is the other shift: writing
+  // cell n there overwrites the current state of cell n -/+ pdf_shift() (two z planes), which
+  // only cells within one plane of it read. So stream_collide must sweep the planes in the
+  // order pdf_ascending() gives, plane after plane; any other reader of both grids would see the
+  // current state being overwritten (nothing else reads pdf_next()). Memory: one grid plus two
+  // planes per component (ncells() includes them at the end of each component).
+  double *pdf() { return f_.data() + cur_; }
+  const double *pdf() const { return f_.data() + cur_; }
+  double *pdf_next() { return f_.data() + (shift_ - cur_); }
+  bool pdf_ascending() const { return cur_ != 0; }    // planes z = 0, 1, ... when writing pdf_next()
+  std::size_t pdf_shift() const { return shift_; }
+  void swap_pdf() { cur_ = shift_ - cur_; }
+  double &f(int i, std::size_t n) { return f_[i * n_ + n + cur_]; }
+  double f(int i, std::size_t n) const { return f_[i * n_ + n + cur_]; }
 
   std::vector<std::uint16_t> flags;    // low byte CellType, high byte state bits
   std::vector<double> fill;            // phi (1 in liquid, 0 in gas)
@@ -134,8 +145,9 @@ class Block {
   int sx_, sy_, sz_;
   std::size_t n_;
   std::ptrdiff_t nb_[d3q19::kQ];
-  std::vector<double, HugePageAllocator<double>> f_[2];
-  int cur_ = 0;
+  std::vector<double, HugePageAllocator<double>> f_;
+  std::size_t shift_ = 0;    // two planes
+  std::size_t cur_ = 0;      // 0 or shift_
 };
 
 }    // namespace lbfs

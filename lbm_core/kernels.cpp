@@ -199,22 +199,34 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
   const bool df = !b.df_coef.empty();
 
-  KernelStats total;
-  double lm = 0.0, im = 0.0, um = 0.0, ff[18] = {}, of[3] = {};
-  long long nif = 0;
-  bool bad = false;
-#pragma omp parallel for collapse(2) schedule(static) reduction(+ : lm, im, nif, ff[:18], of[:3]) \
-    reduction(max : um) reduction(|| : bad) if (b.ncells() > kOmpMinCells)
-  for (int z = 0; z < e.z; ++z)
+  // The sums of a row, added up in row order after the sweep: the planes run upwards or
+  // downwards (Block::pdf_ascending), and the totals must not depend on that or on the threads.
+  struct RowSums {
+    double lm, im, um;
+    long long nif;
+    bool bad, has_of;
+    double of[3];
+  };
+  static thread_local std::vector<RowSums> row_sums_buf;
+  row_sums_buf.resize(static_cast<std::size_t>(e.y) * e.z);
+  RowSums *rsum = row_sums_buf.data();
+  const bool ascending = b.pdf_ascending();
+  // One plane after the other (Block::pdf): a plane's writes overwrite the current state two
+  // planes behind it, which the barrier of the loop over the plane's rows keeps out of reach.
+#pragma omp parallel if (b.ncells() > kOmpMinCells)
+  for (int zz = 0; zz < e.z; ++zz) {
+    const int z = ascending ? zz : e.z - 1 - zz;
+#pragma omp for schedule(static)
     for (int y = 0; y < e.y; ++y) {
+      const std::size_t ri = static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z;
+      RowSums &rs = rsum[ri];
+      rs = RowSums{0.0, 0.0, 0.0, 0, false, false, {0.0, 0.0, 0.0}};
+      rhf[ri] = 0;
       const std::size_t rc = static_cast<std::size_t>(y + 1) + se.y * (z + 1);    // this row
       if (row_gas[rc]) continue;
-      {
-        const std::size_t ri = static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z;
-        double *rf = rff + 18 * ri;
-        for (int k = 0; k < 18; ++k) rf[k] = 0.0;
-        rhf[ri] = prefill_row_walls(b, pa, ri, p, rf);
-      }
+      double *rf = rff + 18 * ri;
+      for (int k = 0; k < 18; ++k) rf[k] = 0.0;
+      rhf[ri] = prefill_row_walls(b, pa, ri, p, rf);
       bool whole = row_ctr[rc];
       for (int dz = 0; dz < 3; ++dz)
         for (int dy = 0; dy < 3; ++dy) whole = whole && row_nb[static_cast<std::size_t>(y + dy) + se.y * (z + dz)];
@@ -231,9 +243,9 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
         } else {
           fast_row<false, false>(b, a, out, base + x0, len, p, nullptr, m, u2);
         }
-        lm += m;
-        um = std::max(um, u2);
-        if (!std::isfinite(m) || !std::isfinite(u2)) bad = true;
+        rs.lm += m;
+        rs.um = std::max(rs.um, u2);
+        if (!std::isfinite(m) || !std::isfinite(u2)) rs.bad = true;
       };
       if (whole) {
         run_fast(0, e.x);
@@ -263,25 +275,35 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
         if (t == kLiquid || t == kInterface) general_cell(b, a, out, base + x, x, y, z, p, st);
         ++x;
       }
-      lm += st.liquid_mass;
-      im += st.interface_mass;
-      um = std::max(um, st.umax2);
-      nif += st.n_interface;
-      for (int k = 0; k < 18; ++k) ff[k] += st.face_force[k];
-      for (int k = 0; k < 3; ++k) of[k] += st.obstacle_force[k];
-      bad = bad || st.non_finite;
+      rs.lm += st.liquid_mass;
+      rs.im += st.interface_mass;
+      rs.um = std::max(rs.um, st.umax2);
+      rs.nif += st.n_interface;
+      for (int k = 0; k < 18; ++k)
+        if (st.face_force[k] != 0.0) {
+          rf[k] += st.face_force[k];
+          rhf[ri] = 1;
+        }
+      for (int k = 0; k < 3; ++k) rs.of[k] = st.obstacle_force[k];
+      rs.has_of = st.obstacle_force[0] != 0.0 || st.obstacle_force[1] != 0.0 || st.obstacle_force[2] != 0.0;
+      rs.bad = rs.bad || st.non_finite;
     }
-  total.liquid_mass = lm;
-  total.interface_mass = im;
-  total.umax2 = um;
-  total.n_interface = nif;
-  double wall_ff[18] = {};
-  for (std::size_t ri = 0; ri < static_cast<std::size_t>(e.y) * e.z; ++ri)
+  }
+  KernelStats total;
+  for (std::size_t ri = 0; ri < static_cast<std::size_t>(e.y) * e.z; ++ri) {
+    const RowSums &rs = rsum[ri];
+    total.liquid_mass += rs.lm;
+    total.interface_mass += rs.im;
+    total.umax2 = std::max(total.umax2, rs.um);
+    total.n_interface += rs.nif;
+    total.non_finite = total.non_finite || rs.bad;
     if (rhf[ri])
-      for (int k = 0; k < 18; ++k) wall_ff[k] += rff[18 * ri + k];
-  for (int k = 0; k < 18; ++k) total.face_force[k] = ff[k] + wall_ff[k];
-  for (int k = 0; k < 3; ++k) total.obstacle_force[k] = of[k];
-  total.non_finite = bad || !std::isfinite(lm) || !std::isfinite(im);
+      for (int k = 0; k < 18; ++k) total.face_force[k] += rff[18 * ri + k];
+    if (rs.has_of)
+      for (int k = 0; k < 3; ++k) total.obstacle_force[k] += rs.of[k];
+  }
+  total.non_finite = total.non_finite || !std::isfinite(total.liquid_mass) ||
+                     !std::isfinite(total.interface_mass);
   return total;
 }
 

@@ -28,7 +28,8 @@ struct KernelStats {
   void add(const KernelStats &o);
 };
 
-// Fused pull-stream + collide from the current grid into the next grid for all interior cells;
+// Fused pull-stream + collide from the current grid into the next (the other shift of the same
+// array, Block::pdf; planes in the order Block::pdf_ascending gives) for all interior cells;
 // interface cells also exchange mass (Koerner, with Thuerey's table), reconstruct links from gas,
 // and store rho and u in Block::macro. Wall, obstacle and moving-solid links bounce back.
 // Cells with direct-forcing coefficients (Block::df_coef, A != 0) add the particles' reaction
