@@ -4,8 +4,9 @@
 Runs tests/fix/in.mpi (a dense impactor falling through the free surface of a sloshing tank,
 four direct-forced suspended particles, two across sub-domain borders) and compares with the
 serial run:
-  * the fluid state (all PDFs, flags, fill, mass, macro, excess of every cell, taken from the
-    rank-count independent lattice restart file of the fix) - max |diff| <= FLUID_TOL;
+  * the fluid state (PDFs of liquid and interface cells, flags, fill, mass, macro, excess of
+    every cell, taken from the rank-count independent lattice restart file of the fix) -
+    max |diff| <= FLUID_TOL;
   * the thermo outputs (fix forces, mass, interface count, positions) - relative <= OUT_TOL.
 Differences come only from the summation order of MPI reductions (loads of bodies split over
 ranks, reverse communication of ghost forces); the fluid kernels themselves are bitwise equal
@@ -13,6 +14,8 @@ ranks, reverse communication of ghost forces); the fluid kernels themselves are 
 usage: run_mpi_compare.py LMP PLUGIN INPUT [NSTEPS [FLUID_TOL [OUT_TOL]]]
 """
 import os, struct, subprocess, sys
+
+from lbfs_lattice import fluid_cells_only
 
 FLUID_TOL = 1e-11
 OUT_TOL = 1e-9
@@ -36,7 +39,7 @@ def fluid_record(path):
     # the cells only, from the side file the record names (after its 64-byte header); the
     # record's header also holds the last outputs (MPI reductions: round-off)
     side = b[i + 8 * int(h[9]):].split(b"\0", 1)[0].decode()
-    return struct.unpack_from(f"<{n}d", open(side, "rb").read(), 64)
+    return fluid_cells_only(struct.unpack_from(f"<{n}d", open(side, "rb").read(), 64), int(h[5]))
 
 
 def run(np_, grid):

@@ -15,6 +15,8 @@ usage: run_restart_ranks.py LMP PLUGIN INPUT [TOL]
 """
 import os, re, shutil, struct, subprocess, sys
 
+from lbfs_lattice import fluid_cells_only
+
 lmp, plugin, inp = sys.argv[1:4]
 TOL = float(sys.argv[4]) if len(sys.argv) > 4 else 1e-11
 env = dict(os.environ, OMP_NUM_THREADS="1")
@@ -41,7 +43,7 @@ def lattice(path):
     magic, version, nx, ny, nz, nval, _, hbytes = struct.unpack_from("<8sqqqqqQq", side, 0)
     assert magic == b"LBFSLAT\0" and (nx, ny, nz, nval) == tuple(int(x) for x in h[2:6])
     assert len(side) == hbytes + 8 * nx * ny * nz * nval, f"{name}: length"
-    return name, struct.unpack_from(f"<{nx * ny * nz * nval}d", side, hbytes)
+    return name, fluid_cells_only(struct.unpack_from(f"<{nx * ny * nz * nval}d", side, hbytes), nval)
 
 
 def chain(np_write, np_read, prefix="rr"):

@@ -193,6 +193,8 @@ TEST(PairStep, InPlaceStepsEqualTwoGridStepsBitwise)
   // LiquidStepper::advance runs pairs of steps in place on one grid (stream_collide_pair);
   // the populations it pulls and the collision are those of step(), so after 7 steps (3 pairs
   // and one ordinary step) every PDF must be bitwise the same as after 7 calls of step().
+  // step() runs the shifted single grid (Block::pdf), its planes upwards and downwards in turn:
+  // the in-place pairs are an independent implementation of the same pulls.
   // Row lengths 20 (vectors of 8 + 8 + 4), 5 (one partial vector holding both row ends), 8,
   // 1 (a cell that is its own x neighbour) and 40; TRT with a body force.
   FluidParams p;
