@@ -202,6 +202,10 @@ void MpiHaloExchange::reverse_add(Field f)
 // send_ to `to`, recv_ (already sized) from `from`; MPI_PROC_NULL sides move nothing.
 void MpiHaloExchange::sendrecv(int to, int from, int tag)
 {
+  if (to != MPI_PROC_NULL && to != rank_) {
+    ++messages_;
+    bytes_ += static_cast<long long>(send_.size());
+  }
   check(MPI_Sendrecv(send_.data(), to == MPI_PROC_NULL ? 0 : count_of(send_.size()), MPI_BYTE, to, tag, recv_.data(),
                      from == MPI_PROC_NULL ? 0 : count_of(recv_.size()), MPI_BYTE, from, tag, comm_,
                      MPI_STATUS_IGNORE),

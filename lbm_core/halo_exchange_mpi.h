@@ -52,6 +52,11 @@ class MpiHaloExchange : public HaloExchange {
   MPI_Comm comm() const { return comm_; }
   // Collectives (reductions, gathers) issued so far on this rank: tests count them per step.
   long long collectives() const { return collectives_; }
+  // Point-to-point traffic so far from this rank to other ranks (halo exchanges and reverse
+  // adds; a periodic face with one rank along its axis sends to itself and is not counted): the
+  // measured input of the scaling model in docs/performance.md.
+  long long messages_sent() const { return messages_; }
+  long long bytes_sent() const { return bytes_; }
 
  private:
   void init(const DomainSpec &domain, const ProcessGrid &grid, Int3 offset, Int3 extent);
@@ -65,6 +70,7 @@ class MpiHaloExchange : public HaloExchange {
   std::map<int, MPI_Datatype> red_types_;
   MPI_Op sum_max_op_ = MPI_OP_NULL;
   long long collectives_ = 0;
+  long long messages_ = 0, bytes_ = 0;
 };
 
 }    // namespace lbfs

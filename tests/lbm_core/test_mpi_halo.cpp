@@ -156,5 +156,65 @@ TEST(MpiHalo, FreeSurfaceStepIsTwoCollectives)
   EXPECT_GT(stepper.stats().n_interface, 0);
 }
 
+// Cells of one exchange from this rank to other ranks, by hand from the three-phase scheme: the
+// x faces carry e.y e.z cells, the y faces (e.x + 2) e.z (x ghosts included), the z faces
+// (e.x + 2)(e.y + 2). Closed boxes: only faces between ranks send.
+long long face_cells(const Grid &g)
+{
+  const Int3 e = g.extent;
+  const long long per_axis[3] = {1LL * e.y * e.z, (e.x + 2LL) * e.z, (e.x + 2LL) * (e.y + 2LL)};
+  long long cells = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const bool at_box_face = side == 0 ? g.grid.coords[a] == 0 : g.grid.coords[a] == g.grid.dims[a] - 1;
+      if (!at_box_face) cells += per_axis[a];
+    }
+  return cells;
+}
+
+TEST(MpiHalo, TrafficPerStepIsTheFaceSlabsOfTheScheduledExchanges)
+{
+  // The scaling model of docs/performance.md rests on these numbers: one free-surface step
+  // exchanges, after its stages (FreeSurfaceStepper::schedule()), flags 5 times (2 B), macro
+  // once (4 doubles), excess once (4), fill once (1) and the PDFs once (19): 234 B per face cell,
+  // and nothing else point-to-point.
+  const DomainSpec d = test::box(12, 6, 8, FaceType::kNoSlip, FaceType::kNoSlip, FaceType::kNoSlip);
+  const Grid g = make_grid(d);
+  auto halo = std::make_unique<MpiHaloExchange>(d, MPI_COMM_WORLD, g.grid, g.offset, g.extent);
+  const MpiHaloExchange &h = *halo;
+  const long long cells = face_cells(g);
+  // One exchange of one field first: its bytes are cells x components x element size.
+  {
+    const long long b0 = h.bytes_sent();
+    halo->exchange(Field::kPdf);
+    EXPECT_EQ(h.bytes_sent() - b0, cells * 19 * 8);
+  }
+  FluidParams prm;
+  prm.gravity = {0.0, 0.0, -1e-4};
+  Fluid fluid(d, prm, std::move(halo));
+  fluid.initialize([](Int3 c) {
+    CellInit ci;
+    ci.type = c.x < 7 && c.z < 6 ? kLiquid : kGas;
+    return ci;
+  });
+  FreeSurfaceStepper stepper(fluid);
+  const long long b0 = h.bytes_sent(), m0 = h.messages_sent();
+  const int steps = 10;
+  for (int s = 0; s < steps; ++s) stepper.step();
+  const long long per_face_cell = 5 * 2 + (4 + 4 + 1 + 19) * 8;
+  EXPECT_EQ(per_face_cell, 234);
+  EXPECT_EQ(h.bytes_sent() - b0, steps * cells * per_face_cell);
+  int faces = 0;
+  for (int a = 0; a < 3; ++a)
+    faces += (g.grid.coords[a] > 0) + (g.grid.coords[a] < g.grid.dims[a] - 1);
+  EXPECT_EQ(h.messages_sent() - m0, 9LL * steps * faces);    // 9 exchanges per step and face
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::printf("[ measured ] rank 0 of a %d x %d x %d grid: %lld B and %lld messages per step (%lld face cells)\n",
+                g.grid.dims.x, g.grid.dims.y, g.grid.dims.z, (h.bytes_sent() - b0) / steps,
+                (h.messages_sent() - m0) / steps, cells);
+}
+
 }    // namespace
 }    // namespace lbfs
