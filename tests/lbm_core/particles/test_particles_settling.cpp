@@ -85,16 +85,20 @@ MovingSphereOptions fix_options()
 
 // Short version of the matrix (the 20 000-step one is ParticlesSettlingLong): a sphere
 // of radius 3 in a closed 24 x 24 x 36 box of liquid, rho_s/rho_f = 0.5, 1, 1.16, 2 at tau = 0.55
-// and 0.6, driven by the same excess weight F = 3e-3 (down; up for 0.5; for 1, whose own excess
-// weight is zero, F is an applied pull, so that its net force has the same drag scale), 3000
-// steps. Expected: no growth -- the step-to-step force change of the last quarter at most that of
-// the third quarter plus 50 % --; that change below NOISE of F (rms); and one terminal speed
-// for all four inertias (the steady drag does not depend on the body's mass) to 2 %.
+// and 0.6 (and 10, see below), driven by the same excess weight F = 3e-3 (down; up for 0.5; for
+// 1, whose own excess weight is zero, F is an applied pull, so that its net force has the same
+// drag scale), 3000 steps. Expected: no growth -- the step-to-step force change of the last
+// quarter at most that of the third quarter plus 50 % --; that change below NOISE of F (rms);
+// and one terminal speed for all inertias (the steady drag does not depend on the body's mass)
+// to 3 %. rho_s = 10 (g = F / (9 V) = 2.9e-6) at tau = 0.6 only: its approach time
+// M / (6 pi mu a K) is ~400 steps there but ~800 at tau = 0.55, where 3000 steps end at 96 % of
+// the terminal drag (that case is in ParticlesSettlingLong).
 TEST(ParticlesSettling, ShortMatrixStableQuietAndOneTerminalSpeed)
 {
   for (double tau : {0.55, 0.6}) {
     double u_ref = 0.0;
-    for (double rho : {2.0, 1.16, 1.0, 0.5}) {
+    for (double rho : {2.0, 1.16, 1.0, 0.5, 10.0}) {
+      if (rho == 10.0 && tau < 0.6) continue;
       SettleSpec sp;
       sp.rho_s = rho;
       sp.tau = tau;
