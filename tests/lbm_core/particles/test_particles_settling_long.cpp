@@ -1,8 +1,9 @@
 // The issue's matrix (issue 14, item 1), 20 000 steps: a sphere 10 cells across with
-// rho_s/rho_f = 0.5, 1, 1.16, 2 in a closed 32 x 32 x 56 box of liquid at tau = 0.55 and 0.6.
+// rho_s/rho_f = 0.5, 1, 1.16, 2 and 10 in a closed 32 x 32 x 56 box of liquid at tau = 0.55 and
+// 0.6.
 // Run with
 //   cd build && ctest -R ParticlesSettlingLong -j 2 --output-on-failure
-// (label long; one test per tau, ~6 min each on a free core).
+// (label long; one test per tau, ~7.5 min each on a free core).
 #include "settling_scenario.h"
 
 #include <gtest/gtest.h>
@@ -13,8 +14,10 @@ namespace lbfs::test {
 namespace {
 
 // Same excess weight F = 3e-3 for all (down; up for 0.5; a pull for 1, whose own excess weight
-// is zero: its net force then has the drag scale F). The quiet coupling (constant lattice
-// volume, non-equilibrium refill, loads released over 5 steps). Expected: finite; no growth
+// is zero: its net force then has the drag scale F); for rho_s = 10 that is g = F / (9 V) =
+// 6.4e-7, so it settles at the others' speed (Mach ~ 1e-3, Re <= 0.5) after an approach time
+// M / (6 pi mu a K) of ~2000 steps. The quiet coupling (constant lattice volume,
+// non-equilibrium refill, loads released over 5 steps). Expected: finite; no growth
 // (last-quarter step-to-step force change at most that of the third quarter plus 50 %); that
 // change below 1 % of F (rms, the issue's bound); one terminal speed for all inertias to 2 %.
 void matrix(double tau)
@@ -24,7 +27,7 @@ void matrix(double tau)
   o.refill_nonequilibrium = true;
   o.load_release_steps = 5.0;
   double u_ref = 0.0;
-  for (double rho : {2.0, 1.16, 1.0, 0.5}) {
+  for (double rho : {2.0, 1.16, 1.0, 0.5, 10.0}) {
     SettleSpec sp;
     sp.n[0] = sp.n[1] = 32;
     sp.n[2] = 56;
