@@ -123,6 +123,9 @@ class FixLBFSFreeSurface : public Fix {
   std::vector<double> restart_state_;  // the record read by restart(), until restore_state()
   std::string lattice_file_;           // its side file
   std::vector<double> restart_held_;   // bounce-back load not yet released: 6 per body, summed
+  // md_substeps > 1: half of the last LB step's bounce-back load, still to give (6 per body,
+  // summed over ranks, lattice units; mean_of_two_lb_steps()); restart_pending_ as read
+  std::vector<double> bb_pending_, restart_pending_;
   std::uint64_t lattice_checksum_ = 0; // of the state write_restart() recorded
   long lattice_name_at_ = -1;          // rank 0: where the side file's name goes in the record
 
@@ -140,6 +143,7 @@ class FixLBFSFreeSurface : public Fix {
   void gather_bodies();
   void add_grain_buoyancy(double total[3]);
   void apply_hydro_forces();
+  void mean_of_two_lb_steps(double *load, std::size_t n);
   void remember_grain_motion();
   int count_outside_liquid();
   double max_body_speed();

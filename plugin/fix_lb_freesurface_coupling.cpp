@@ -275,6 +275,7 @@ void FixLBFSFreeSurface::scatter_forces()
     if (grain_sums) total.insert(total.end(), grain_totals, grain_totals + 6);
     LBFS_MPI(MPI_Allreduce, MPI_IN_PLACE, total.data(), static_cast<int>(total.size()),
              MPI_DOUBLE, MPI_SUM, world);
+    if (nbb) mean_of_two_lb_steps(total.data(), 6 * nbb);
     for (std::size_t b = 0; b < nbb; ++b)
       for (int k = 0; k < 3; ++k) {
         outputs_[kOutBodyForce + k] += total[6 * b + k] * fs;
@@ -306,6 +307,29 @@ void FixLBFSFreeSurface::scatter_forces()
   outputs_[kOutInterface] = static_cast<double>(st.n_interface);
   outputs_[kOutMaxSpeed] = umax;
   remember_grain_motion();
+}
+
+/* ----------------------------------------------------------------------
+   md_substeps n > 1: the load of one LB step on a bounce-back body acts unchanged on the n MD
+   steps up to the next LB step, and that load rings at period 2 LB steps (the lattice's
+   odd-even mode after voxel events, barely damped as tau -> 1/2: in the main job at
+   dt_LB = 1e-3/8 the rms of its period-2 band is 91 F0 on a mean of 244 F0, docs/
+   fix_lb_freesurface.md). So the body gets the mean of the last two LB steps' loads,
+   (L_j + L_(j-1))/2 -- the shortest mean that cancels period 2, as the mean over an even
+   number of `substeps` does -- and the half of L_j not yet given waits in bb_pending_ (summed
+   over ranks, the same on every rank; in the restart record): fluid + bodies + pending is
+   conserved. With md_substeps 1 a pending half (a restart) is given at the next LB step.
+   load: the first n values of the reduced loads, 6 per body (lattice units).
+------------------------------------------------------------------------- */
+
+void FixLBFSFreeSurface::mean_of_two_lb_steps(double *load, std::size_t n)
+{
+  if (bb_pending_.size() != n) bb_pending_.assign(n, 0.0);
+  for (std::size_t q = 0; q < n; ++q) {
+    const double keep = md_substeps_ > 1 ? 0.5 * load[q] : 0.0;
+    load[q] += bb_pending_[q] - keep;
+    bb_pending_[q] = keep;
+  }
 }
 
 /* ----------------------------------------------------------------------

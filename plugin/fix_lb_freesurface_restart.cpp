@@ -37,12 +37,16 @@ namespace {
 // of the last step (so thermo after a restart continues seamlessly); then kNameBytes chars:
 // the side file's name as written (NUL-terminated); then (version 4) the number B of
 // bounce-back bodies and their load not yet released (bounceback_release), 6 doubles per body
-// in tag order (force, torque; lattice units, summed over ranks).
+// in tag order (force, torque; lattice units, summed over ranks); then (version 5) the number
+// of bodies and the half of their last LB step's load not yet given under md_substeps
+// (mean_of_two_lb_steps), 6 doubles per body in the same order and units (0 bodies: none).
 constexpr double kRestartMagic = 20211205.0;
 // 2: the whole lattice inside the record (LBFS before the side file); refused with a message.
 // 3: no held load (before bounceback_release); read with held = 0, which is what such a run
 //    had (its load was released at once).
-constexpr double kRestartVersion = 4.0;
+// 4: no pending half (before the two-step mean of md_substeps); read with none, which is what
+//    such a run had (it gave each LB step's load at once).
+constexpr double kRestartVersion = 5.0;
 constexpr int kHeader = 12 + FixLBFSFreeSurface::kNumOutputs;
 constexpr int kNameBytes = 4096;
 
@@ -110,13 +114,18 @@ void FixLBFSFreeSurface::write_restart(FILE *fp)
   if (comm->me != 0) return;
   const char name[kNameBytes] = {0}; // filled in by write_restart_file()
   const double nheld = static_cast<double>(held.size() / 6);
-  const int size = static_cast<int>((kHeader + 1 + held.size()) * sizeof(double)) + kNameBytes;
+  const double npending = static_cast<double>(bb_pending_.size() / 6);
+  const int size =
+      static_cast<int>((kHeader + 2 + held.size() + bb_pending_.size()) * sizeof(double)) +
+      kNameBytes;
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(hdr, sizeof(double), kHeader, fp);
   lattice_name_at_ = built_ ? ftell(fp) : -1;
   fwrite(name, 1, kNameBytes, fp);
   fwrite(&nheld, sizeof(double), 1, fp);
   if (!held.empty()) fwrite(held.data(), sizeof(double), held.size(), fp);
+  fwrite(&npending, sizeof(double), 1, fp);
+  if (!bb_pending_.empty()) fwrite(bb_pending_.data(), sizeof(double), bb_pending_.size(), fp);
 }
 
 void FixLBFSFreeSurface::write_restart_file(const char *file)
@@ -168,10 +177,10 @@ void FixLBFSFreeSurface::restart(char *buf)
   if (d[1] == 2.0)
     error->all(FLERR, "Fix lb/freesurface: the restart file was written by an earlier LBFS "
                       "(record version 2, the lattice inside the LAMMPS restart file); this "
-                      "version reads only versions 3 and 4 (lattice in a side file): continue the run "
-                      "with the LBFS that wrote it");
-  if (d[1] != kRestartVersion && d[1] != 3.0)
-    error->all(FLERR, "Fix lb/freesurface: restart record of version {}, expected 3 or {}", d[1],
+                      "version reads only versions 3 to 5 (lattice in a side file): continue the "
+                      "run with the LBFS that wrote it");
+  if (d[1] != kRestartVersion && d[1] != 3.0 && d[1] != 4.0)
+    error->all(FLERR, "Fix lb/freesurface: restart record of version {}, expected 3 to {}", d[1],
                kRestartVersion);
   if (static_cast<int>(d[9]) != kHeader)
     error->all(FLERR, "Fix lb/freesurface: restart record header of {} values, expected {}", d[9],
@@ -196,14 +205,20 @@ void FixLBFSFreeSurface::restart(char *buf)
   }
   restart_state_.assign(d, d + kHeader);
   restart_held_.clear();
-  if (d[1] >= 4.0) { // the held load after the name (none in version 3)
-    double nheld;
-    std::memcpy(&nheld, name + kNameBytes, sizeof nheld);
-    restart_held_.resize(6 * static_cast<std::size_t>(nheld));
-    if (!restart_held_.empty()) // memcpy of a null data() is undefined even for 0 bytes
-      std::memcpy(restart_held_.data(), name + kNameBytes + sizeof nheld,
-                  restart_held_.size() * sizeof(double));
-  }
+  restart_pending_.clear();
+  const char *at = name + kNameBytes;
+  // n bodies' 6 values each at `at` into v (memcpy: the record need not be aligned)
+  auto read_bodies = [&at](std::vector<double> &v) {
+    double nb;
+    std::memcpy(&nb, at, sizeof nb);
+    at += sizeof nb;
+    v.resize(6 * static_cast<std::size_t>(nb));
+    if (!v.empty()) // memcpy of a null data() is undefined even for 0 bytes
+      std::memcpy(v.data(), at, v.size() * sizeof(double));
+    at += v.size() * sizeof(double);
+  };
+  if (d[1] >= 4.0) read_bodies(restart_held_);    // the held load (none in version 3)
+  if (d[1] >= 5.0) read_bodies(restart_pending_); // the pending half (none before 5)
 }
 
 void FixLBFSFreeSurface::restore_state()
@@ -243,6 +258,14 @@ void FixLBFSFreeSurface::restore_state()
 void FixLBFSFreeSurface::restore_held()
 {
   lbfs::MovingSpheres &bb = *impl_->impactor;
+  // The pending half of the two-step mean (every rank holds it whole).
+  if (!restart_pending_.empty() && restart_pending_.size() != 6 * bb.size())
+    error->all(FLERR,
+               "Fix lb/freesurface: the restart file holds the pending md_substeps load of {} "
+               "bounce-back bodies, bounceback_group {} has {}",
+               restart_pending_.size() / 6, bb_group_, bb.size());
+  bb_pending_ = restart_pending_;
+  restart_pending_.clear();
   if (restart_held_.empty()) return;
   if (restart_held_.size() != 6 * bb.size())
     error->all(FLERR,

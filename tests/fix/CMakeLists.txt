@@ -210,6 +210,8 @@ set_tests_properties(fix_lb_example_hydrostatic fix_lb_example_drop PROPERTIES
 lbfs_fix_lammps_gtest(test_fix_lb_coupling "fix;coupling")
 # bounceback_release: quiet force, same terminal speed (label coupling).
 lbfs_fix_lammps_gtest(test_fix_lb_bbody_release "fix;coupling")
+# md_substeps / substeps: the bounce-back load seen between and over LB steps (label coupling).
+lbfs_fix_lammps_gtest(test_fix_lb_md_substeps "fix;coupling")
 if(LBFS_MPIRUN)
   set(cmd ${LBFS_MPIRUN} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:lmp_lbfs> -log none
           -nocite -var lbfs_plugin $<TARGET_FILE:lbfsplugin> -in ${here}/in.neutral_mpi)

@@ -35,7 +35,7 @@ def lattice(path):
     b = open(path, "rb").read()
     i = b.find(struct.pack("<d", 20211205.0))
     h = struct.unpack_from("<12d", b, i)
-    assert h[1] == 4.0, f"{path}: record version {h[1]}"
+    assert h[1] == 5.0, f"{path}: record version {h[1]}"
     name = b[i + 8 * int(h[9]):].split(b"\0", 1)[0].decode()
     side = open(name, "rb").read()
     magic, version, nx, ny, nz, nval, _, hbytes = struct.unpack_from("<8sqqqqqQq", side, 0)

@@ -45,7 +45,8 @@ std::vector<double> fluid_record(const std::string &path)
   const std::string side = slurp(bytes.c_str() + at + nh * sizeof(double)); // NUL-terminated
   const std::size_t kSideHeader = 64;
   if (side.size() != kSideHeader + ncell * sizeof(double)) return {};
-  // Version 4: after the 4096 name bytes, B and the held bounce-back load (6 B doubles).
+  // Version 4 and 5: after the 4096 name bytes, B and the held bounce-back load (6 B doubles;
+  // version 5's pending md_substeps half after it is tested in test_fix_lb_md_substeps.cpp).
   const std::size_t tail = at + nh * sizeof(double) + 4096;
   double nb = 0.0;
   if (hdr[1] >= 4.0 && bytes.size() >= tail + sizeof nb)
