@@ -313,7 +313,7 @@ void FixLBFSFreeSurface::scatter_forces()
    md_substeps n > 1: the load of one LB step on a bounce-back body acts unchanged on the n MD
    steps up to the next LB step, and that load rings at period 2 LB steps (the lattice's
    odd-even mode after voxel events, barely damped as tau -> 1/2: in the main job at
-   dt_LB = 1e-3/8 the rms of its period-2 band is 91 F0 on a mean of 244 F0, docs/
+   dt_LB = 1e-3/8 the rms of its period-2 band is 75 F0 on a mean of 235 F0, docs/
    fix_lb_freesurface.md). So the body gets the mean of the last two LB steps' loads,
    (L_j + L_(j-1))/2 -- the shortest mean that cancels period 2, as the mean over an even
    number of `substeps` does -- and the half of L_j not yet given waits in bb_pending_ (summed
