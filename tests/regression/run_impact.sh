@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regression: a short impact (examples/impact, N = 300, 150 steps: the impactor crosses the
-# surface and meets the grains) against stored references.
+# surface and meets the grains; substeps 1, a quarter of the default's fluid steps: the
+# regression guards the code's results, not their convergence) against stored references.
 #   run_impact.sh <build-dir> <work-dir> [--update]
 # Checks (tolerances: README.md in this folder):
 #  1. the time series (impactor height/speed/forces, wall force, fluid mass) and the final
@@ -20,7 +21,7 @@ lmp=$build/plugin/lmp_lbfs
   -var aI 2.25 -var out pack.data
 OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} "$lmp" -in "$top/examples/impact/in.impact" -log log.reg \
   -screen none -var lbfs_plugin "$build/plugin/lbfsplugin.so" -var potdir "$top/potentials" \
-  -var pack pack.data -var steps 150 -var dumpevery 150 -var image 0 -var out reg
+  -var pack pack.data -var steps 150 -var substeps 1 -var dumpevery 150 -var image 0 -var out reg
 # The reference dump keeps the last snapshot's id, x, v (a few kB).
 $py "$here/trim_dump.py" reg.dump reg_final.dump
 if [ "${3:-}" = "--update" ]; then
