@@ -40,8 +40,8 @@ Block::Block(const DomainSpec &domain, Int3 offset, Int3 extent)
   flags.assign(n_, kGas);
   fill.assign(n_, 0.0);
   mass.assign(n_, 0.0);
-  macro.assign(4 * n_, 0.0);
-  excess.assign(4 * n_, 0.0);
+  macro.init(4, static_cast<std::size_t>(sx_), nrows());
+  excess.init(4, static_cast<std::size_t>(sx_), nrows());
 }
 
 Int3 Block::coords(std::size_t n) const
@@ -72,7 +72,56 @@ void Block::enable_direct_forcing()
 
 void Block::enable_moving_solids()
 {
-  if (solid_velocity.empty()) solid_velocity.assign(3 * n_, 0.0);
+  if (!solid_velocity.enabled()) solid_velocity.init(3, static_cast<std::size_t>(sx_), nrows());
+}
+
+void Block::hold_surface_rows()
+{
+  const std::size_t nr = nrows();
+  std::vector<unsigned char> has(nr, 0), keep(nr, 0);
+  const long long nrl = static_cast<long long>(nr);
+#pragma omp parallel for schedule(static) if (n_ > kOmpMinCells)
+  for (long long r = 0; r < nrl; ++r) {
+    const std::uint16_t *fl = flags.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(sx_) + (kPadX - 1);
+    unsigned char a = 0;
+    for (int x = 0; x < extent_.x + 2; ++x) a |= (fl[x] & 0xFF) == kInterface;
+    has[static_cast<std::size_t>(r)] = a;
+  }
+  for (int z = 0; z < sz_; ++z)
+    for (int y = 0; y < sy_; ++y) {
+      unsigned char a = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int yy = y + dy, zz = z + dz;
+          if (yy >= 0 && zz >= 0 && yy < sy_ && zz < sz_) a |= has[static_cast<std::size_t>(yy) + static_cast<std::size_t>(sy_) * zz];
+        }
+      keep[static_cast<std::size_t>(y) + static_cast<std::size_t>(sy_) * z] = a;
+    }
+  macro.hold_rows(keep.data());
+  excess.hold_rows(keep.data());
+}
+
+std::vector<std::pair<const char *, std::size_t>> Block::bytes_by_field() const
+{
+  auto vb = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
+  return {{"pdf", vb(f_[0]) + vb(f_[1])},
+          {"flags", vb(flags)},
+          {"fill", vb(fill)},
+          {"mass", vb(mass)},
+          {"macro", macro.bytes()},
+          {"excess", excess.bytes()},
+          {"node_force", vb(node_force)},
+          {"solid_velocity", solid_velocity.bytes()},
+          {"solid_force", vb(solid_force)},
+          {"df", vb(df_coef) + vb(df_moments)},
+          {"links", vb(wall_links) + vb(wall_link_rows)}};
+}
+
+std::size_t Block::bytes() const
+{
+  std::size_t sum = 0;
+  for (const auto &f : bytes_by_field()) sum += f.second;
+  return sum;
 }
 
 void Block::enable_solid_force()
@@ -87,12 +136,12 @@ Block::FieldView Block::view(Field f)
     case Field::kFlags: return {flags.data(), 1, sizeof(std::uint16_t)};
     case Field::kFill: return {fill.data(), 1, sizeof(double)};
     case Field::kMass: return {mass.data(), 1, sizeof(double)};
-    case Field::kMacro: return {macro.data(), 4, sizeof(double)};
-    case Field::kExcess: return {excess.data(), 4, sizeof(double)};
+    case Field::kMacro: return {nullptr, 4, sizeof(double), &macro};
+    case Field::kExcess: return {nullptr, 4, sizeof(double), &excess};
     case Field::kNodeForce:
       return {node_force.empty() ? nullptr : node_force.data(), 3, sizeof(double)};
     case Field::kSolidVelocity:
-      return {solid_velocity.empty() ? nullptr : solid_velocity.data(), 3, sizeof(double)};
+      return {nullptr, 3, sizeof(double), solid_velocity.enabled() ? &solid_velocity : nullptr};
     case Field::kSolidForce:
       return {solid_force.empty() ? nullptr : solid_force.data(), 3, sizeof(double)};
   }

@@ -4,12 +4,14 @@
 // fused stream-collide kernel reads and writes 19 unit-stride streams (see docs/lbm_core.md).
 
 #include "d3q19.h"
+#include "row_field.h"
 #include "types.h"
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace lbfs {
@@ -84,10 +86,16 @@ class Block {
   std::vector<std::uint16_t> flags;    // low byte CellType, high byte state bits
   std::vector<double> fill;            // phi (1 in liquid, 0 in gas)
   std::vector<double> mass;            // m = phi rho in interface cells, rho in liquid
-  std::vector<double> macro;           // 4 x ncells: rho, ux, uy, uz (interface cells)
-  std::vector<double> excess;          // 4 x ncells: excess per unit weight, normal
-  std::vector<double> node_force;      // 3 x ncells, empty until enabled
-  std::vector<double> solid_velocity;  // 3 x ncells, empty until enabled
+  // Sparse fields (row_field.h), held only on the rows near the interface / the moving solids:
+  // macro: rho, ux, uy, uz of interface cells, written by stream-collide for every interface
+  // cell and by the free-surface stages for the new ones (the rows within one row of an
+  // interface row are held for the step: FreeSurfaceStepper); excess: per unit weight and
+  // normal, scratch of stages 5-6 on the same rows. solid_velocity: 3 per cell, moving-solid
+  // cells (not enabled until enable_moving_solids; rows of zeros are released).
+  RowField macro;
+  RowField excess;
+  std::vector<double> node_force;      // 3 x ncells, empty until enabled (tests, Fluid API)
+  RowField solid_velocity;
   // Momentum exchange per moving-solid node, recorded by stream_collide only once enabled (tests
   // compare it with MovingSpheres' loads); 3 x ncells.
   std::vector<double> solid_force;
@@ -119,12 +127,23 @@ class Block {
   void enable_moving_solids();
   void enable_solid_force();
   void enable_direct_forcing();
+  // Rows of the sparse fields: row of cell c = c / stride_extent().x (ghost rows included).
+  std::size_t nrows() const { return static_cast<std::size_t>(sy_) * sz_; }
+  // Holds macro and excess on the rows within one row (y, z) of a row that has an interface cell
+  // (ghosts included): every cell whose moments or excess this step writes (serial).
+  void hold_surface_rows();
+
+  // Bytes held by this block's fields (capacities), and the same split by field: name, bytes.
+  std::size_t bytes() const;
+  std::vector<std::pair<const char *, std::size_t>> bytes_by_field() const;
 
   // Raw description of a field for the halo exchange.
+  // A sparse field has rows set (and data null): the halo moves it through get/set.
   struct FieldView {
     void *data = nullptr;
     int ncomp = 0;
     std::size_t elem_size = 0;
+    RowField *rows = nullptr;
   };
   FieldView view(Field f);
 

@@ -66,7 +66,6 @@ void Fluid::initialize(const std::function<CellInit(Int3)> &init)
 {
   for (Block &b : blocks()) {
     const Int3 o = b.offset();
-    const std::size_t n = b.ncells();
     b.for_each_interior([&](int x, int y, int z, std::size_t c) {
       const CellInit ci = init({o.x + x, o.y + y, o.z + z});
       if (ci.type == kNoSlipWall || ci.type == kFreeSlipWall || (ci.type > kMovingSolid && ci.type < kUserSolid))
@@ -89,16 +88,17 @@ void Fluid::initialize(const std::function<CellInit(Int3)> &init)
                                       : 0.0;
       b.fill[c] = ci.type == kLiquid ? 1.0 : (ci.type == kInterface ? ci.fill : 0.0);
       b.mass[c] = b.fill[c] * rho;
-      for (int k = 0; k < 4; ++k) b.macro[k * n + c] = 0.0;
-      b.macro[c] = rho;
-      for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = ci.u[d];
+      // Moments are read for interface cells only (and rewritten by every stream-collide).
+      if (ci.type == kInterface) {
+        b.macro.at(0, c) = rho;
+        for (int d = 0; d < 3; ++d) b.macro.at(d + 1, c) = ci.u[d];
+      }
     });
   }
   halo_->exchange(Field::kFlags);
   halo_->exchange(Field::kPdf);
   // Close the interface layer: liquid must never touch gas.
   for (Block &b : blocks()) {
-    const std::size_t n = b.ncells();
     std::vector<std::size_t> make_if;
     b.for_each_interior([&](int, int, int, std::size_t c) {
       if (b.type(c) != kGas) return;
@@ -131,8 +131,8 @@ void Fluid::initialize(const std::function<CellInit(Int3)> &init)
       for (int i = 0; i < kQ; ++i) b.f(i, c) = feq(i, rho, u[0], u[1], u[2]);
       b.fill[c] = 0.0;
       b.mass[c] = 0.0;
-      b.macro[c] = rho;
-      for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+      b.macro.at(0, c) = rho;
+      for (int d = 0; d < 3; ++d) b.macro.at(d + 1, c) = u[d];
     }
   }
   halo_->exchange(Field::kFlags);

@@ -161,7 +161,7 @@ void FreeSurfaceStepper::mark_conversions(Block &b, const unsigned char *act)
   for_interior(b, act, [&](std::size_t c) {
     std::uint16_t fl = b.flags[c];
     if ((fl & 0xFF) != kInterface) return;
-    const double rho = b.macro[c], m = b.mass[c];
+    const double rho = b.macro.get(0, c), m = b.mass[c];
     const bool no_gas = fl & state::kNoGasNb, no_liq = fl & state::kNoLiquidNb;
     if (m > (1.0 + eps) * rho || (forced && no_gas && !no_liq))
       fl |= state::kToLiquid;
@@ -215,8 +215,8 @@ void FreeSurfaceStepper::close_layer(Block &b)
       const std::size_t s = c + b.neighbour_offset(i);
       const std::uint16_t fs = b.flags[s];
       if ((fs & 0xFF) != kInterface || (fs & state::kNewFromGas)) continue;
-      rho += b.macro[s];
-      for (int d = 0; d < 3; ++d) u[d] += b.macro[(d + 1) * n + s];
+      rho += b.macro.get(0, s);
+      for (int d = 0; d < 3; ++d) u[d] += b.macro.get(d + 1, s);
       ++cnt;
     }
     if (cnt == 0) {    // cannot happen (a filling neighbour exists); keep the run defined
@@ -231,8 +231,8 @@ void FreeSurfaceStepper::close_layer(Block &b)
     for (int i = 0; i < kQ; ++i)
       f[i * n + c] = feq(i, rho, u[0], u[1], u[2]) +
                      3.0 * kW[i] * wf * (kCx[i] * fp.gravity[0] + kCy[i] * fp.gravity[1] + kCz[i] * fp.gravity[2]);
-    b.macro[c] = rho;
-    for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+    b.macro.ref(0, c) = rho;
+    for (int d = 0; d < 3; ++d) b.macro.ref(d + 1, c) = u[d];
   });
 }
 
@@ -240,14 +240,13 @@ void FreeSurfaceStepper::close_layer(Block &b)
 // of converting cells. Excess with no receiver goes to the process's pool. Returns that amount.
 double FreeSurfaceStepper::compute_excess(Block &b, const unsigned char *act)
 {
-  const std::size_t n = b.ncells();
   return sum_interior<double>(b, act, [&](std::size_t c, double &pooled) {
     const std::uint16_t fl = b.flags[c];
     // Only converting cells' excess is read (gather_excess checks kConvert first, and
     // writes every receiver's slot itself), so no other cell needs its slots cleared.
     if ((fl & 0xFF) != kInterface || !(fl & kConvert)) return;
-    for (int k = 0; k < 4; ++k) b.excess[k * n + c] = 0.0;
-    const double ex = (fl & state::kToLiquid) ? b.mass[c] - b.macro[c] : b.mass[c];
+    for (int k = 0; k < 4; ++k) b.excess.ref(k, c) = 0.0;
+    const double ex = (fl & state::kToLiquid) ? b.mass[c] - b.macro.get(0, c) : b.mass[c];
     double nrm[3] = {0, 0, 0};
     if (normal_weighted_) normal_at(b, c, nrm);
     double w = 0.0;
@@ -261,8 +260,8 @@ double FreeSurfaceStepper::compute_excess(Block &b, const unsigned char *act)
       pooled += ex;
       return;
     }
-    b.excess[c] = ex / w;
-    for (int d = 0; d < 3; ++d) b.excess[(d + 1) * n + c] = nrm[d];
+    b.excess.ref(0, c) = ex / w;
+    for (int d = 0; d < 3; ++d) b.excess.ref(d + 1, c) = nrm[d];
   });
 }
 
@@ -270,7 +269,6 @@ double FreeSurfaceStepper::compute_excess(Block &b, const unsigned char *act)
 // so the sum order is fixed and does not depend on the decomposition). Reads excess, flags.
 void FreeSurfaceStepper::gather_excess(Block &b, const unsigned char *act)
 {
-  const std::size_t n = b.ncells();
   for_interior(b, act, [&](std::size_t c) {
     if (!receives_excess(b.flags[c])) return;
     double add = 0.0;
@@ -278,12 +276,12 @@ void FreeSurfaceStepper::gather_excess(Block &b, const unsigned char *act)
       const std::size_t s = c + b.neighbour_offset(i);    // converting neighbour at c + c_i
       const std::uint16_t fs = b.flags[s];
       if ((fs & 0xFF) != kInterface || !(fs & kConvert)) continue;
-      const double per_w = b.excess[s];
+      const double per_w = b.excess.get(0, s);
       if (per_w == 0.0) continue;
-      const double nrm[3] = {b.excess[n + s], b.excess[2 * n + s], b.excess[3 * n + s]};
+      const double nrm[3] = {b.excess.get(1, s), b.excess.get(2, s), b.excess.get(3, s)};
       add += per_w * excess_weight(fs, nrm, opposite(i));    // link s -> c is direction -c_i
     }
-    b.excess[c] = add;    // own slot is free: receivers never convert
+    b.excess.ref(0, c) = add;    // own slot is free: receivers never convert
   });
 }
 
@@ -298,7 +296,7 @@ long long FreeSurfaceStepper::apply_conversions(Block &b, const unsigned char *a
     const std::uint16_t keep = fl & (state::kNoGasNb | state::kNoLiquidNb);
     if (t == kInterface && (fl & state::kToLiquid)) {
       b.flags[c] = kLiquid;
-      b.mass[c] = b.macro[c];
+      b.mass[c] = b.macro.get(0, c);
       ++conv;
     } else if (t == kInterface && (fl & state::kToGas)) {
       b.flags[c] = kGas;
@@ -306,16 +304,16 @@ long long FreeSurfaceStepper::apply_conversions(Block &b, const unsigned char *a
       ++conv;
     } else if (fl & state::kNewFromGas) {
       b.flags[c] = kInterface;
-      b.mass[c] = b.excess[c];
+      b.mass[c] = b.excess.get(0, c);
     } else if (fl & state::kNewFromLiquid) {
       double rho = 0.0;
       for (int i = 0; i < kQ; ++i) rho += f[i * n + c];
       b.flags[c] = kInterface;
-      b.mass[c] = rho + b.excess[c];
-      b.macro[c] = rho;
+      b.mass[c] = rho + b.excess.get(0, c);
+      b.macro.ref(0, c) = rho;
     } else if (t == kInterface) {
       b.flags[c] = static_cast<std::uint16_t>(kInterface | keep);
-      b.mass[c] += b.excess[c];
+      b.mass[c] += b.excess.get(0, c);
     }
   });
 }
@@ -327,7 +325,7 @@ void FreeSurfaceStepper::finish_fill(Block &b, double share, const unsigned char
     const std::uint8_t t = b.type(c);
     if (t == kInterface) {
       b.mass[c] += share;
-      b.fill[c] = b.mass[c] / b.macro[c];
+      b.fill[c] = b.mass[c] / b.macro.get(0, c);
     } else if (t == kLiquid) {
       b.fill[c] = 1.0;
     } else {
@@ -407,6 +405,8 @@ void FreeSurfaceStepper::step()
 void FreeSurfaceStepper::stream_collide_sweep()
 {
   const KernelParams kp = make_kernel_params(fluid_.params(), opt_.thurey_exchange);
+  // The rows whose moments / excess this step writes (after the couplings changed the types).
+  for (Block &b : fluid_.blocks()) b.hold_surface_rows();
   stats_ = stream_collide_all(fluid_, kp);
   if (opt_.mass_tolerance > 0.0 && std::abs(stats_.mass - mass0_) > opt_.mass_tolerance * std::abs(mass0_))
     throw Error("lbfs: mass invariant violated at step " + std::to_string(step_ + 1) + ": M = " +

@@ -69,6 +69,22 @@ void copy_region(const T *src, std::size_t ncs, const Block &bs, const Region &r
   }
 }
 
+// Sparse fields (Block::FieldView::rows): the same element order as pack_typed, through get
+// and set (serial; set allocates a row only for a non-zero value).
+void pack_rows(const RowField &f, const Block &b, const Region &r, double *out)
+{
+  for (int c = 0; c < f.ncomp(); ++c) for_region(b, r, [&](std::size_t n) { *out++ = f.get(c, n); });
+}
+
+void unpack_rows(RowField &f, const Block &b, const Region &r, const double *in, bool add)
+{
+  for (int c = 0; c < f.ncomp(); ++c)
+    for_region(b, r, [&](std::size_t n) {
+      const double v = *in++;
+      f.set(c, n, add ? f.get(c, n) + v : v);
+    });
+}
+
 }    // namespace
 
 Region HaloExchange::send_region(const Block &b, int d, int side)
@@ -100,9 +116,11 @@ Region HaloExchange::ghost_region(const Block &b, int d, int side)
 void HaloExchange::pack(Block &b, Field f, const Region &r, std::vector<unsigned char> &buf)
 {
   const Block::FieldView v = b.view(f);
-  if (!v.data) throw Error("lbfs::HaloExchange: field is not allocated");
+  if (!v.data && !v.rows) throw Error("lbfs::HaloExchange: field is not allocated");
   buf.resize(r.count() * v.ncomp * v.elem_size);
-  if (v.elem_size == sizeof(double))
+  if (v.rows)
+    pack_rows(*v.rows, b, r, reinterpret_cast<double *>(buf.data()));
+  else if (v.elem_size == sizeof(double))
     pack_typed(static_cast<const double *>(v.data), b.ncells(), v.ncomp, b, r,
                reinterpret_cast<double *>(buf.data()));
   else
@@ -114,8 +132,10 @@ void HaloExchange::unpack(Block &b, Field f, const Region &r, const std::vector<
                           bool add)
 {
   const Block::FieldView v = b.view(f);
-  if (!v.data) throw Error("lbfs::HaloExchange: field is not allocated");
-  if (v.elem_size == sizeof(double))
+  if (!v.data && !v.rows) throw Error("lbfs::HaloExchange: field is not allocated");
+  if (v.rows)
+    unpack_rows(*v.rows, b, r, reinterpret_cast<const double *>(buf.data()), add);
+  else if (v.elem_size == sizeof(double))
     unpack_typed(static_cast<double *>(v.data), b.ncells(), v.ncomp, b, r,
                  reinterpret_cast<const double *>(buf.data()), add);
   else
@@ -126,6 +146,10 @@ void HaloExchange::unpack(Block &b, Field f, const Region &r, const std::vector<
 void HaloExchange::zero(Block &b, Field f, const Region &r)
 {
   const Block::FieldView v = b.view(f);
+  if (v.rows) {
+    for (int c = 0; c < v.ncomp; ++c) for_region(b, r, [&](std::size_t n) { v.rows->set(c, n, 0.0); });
+    return;
+  }
   if (!v.data) return;
   for (int c = 0; c < v.ncomp; ++c) {
     unsigned char *base = static_cast<unsigned char *>(v.data) + c * b.ncells() * v.elem_size;
@@ -183,6 +207,13 @@ void LocalHaloExchange::exchange_direct(Field f, bool streamed_only)
         if (to < 0) continue;
         Block &bs = blocks_[b], &bd = blocks_[to];
         const Block::FieldView vs = bs.view(f), vd = bd.view(f);
+        if (vs.rows && vd.rows) {    // sparse: through a buffer, same values
+          const Region rs = send_region(bs, d, side), rd = ghost_region(bd, d, 1 - side);
+          std::vector<double> buf(rs.count() * static_cast<std::size_t>(vs.ncomp));
+          pack_rows(*vs.rows, bs, rs, buf.data());
+          unpack_rows(*vd.rows, bd, rd, buf.data(), false);
+          continue;
+        }
         if (!vs.data || !vd.data) throw Error("lbfs::HaloExchange: field is not allocated");
         // The receiving ghost lies on side 1 - side of `to`; a pull reads it for the directions
         // pointing from it into the block: c[d] = +1 for the low ghost, -1 for the high one.

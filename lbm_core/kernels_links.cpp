@@ -301,12 +301,12 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     }
     // Static or moving solid: bounce-back, plus Ladd's term where the solid moves (a kMovingSolid
     // cell without solid velocities is a static one).
-    const bool moving = is_moving_solid(ts) && !b.solid_velocity.empty();
+    const bool moving = is_moving_solid(ts) && b.solid_velocity.enabled();
     f[i] = out_pop;
     if (moving) {
       old_state();
-      const double uw_dot = cin[0] * b.solid_velocity[s] + cin[1] * b.solid_velocity[n + s] +
-                            cin[2] * b.solid_velocity[2 * n + s];
+      const double uw_dot = cin[0] * b.solid_velocity.get(0, s) + cin[1] * b.solid_velocity.get(1, s) +
+                            cin[2] * b.solid_velocity.get(2, s);
       f[i] += ladd_term(i, rho_old, uw_dot);
     }
     const double g = bounce_back_gauge(i, out_pop, f[i], p.rho_gas);
@@ -351,10 +351,10 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   if (!std::isfinite(rho) || !std::isfinite(u2) || !(rho > 0.0)) st.non_finite = true;
   if (iface) {
     b.mass[c] += dm;
-    b.macro[c] = rho;
-    b.macro[n + c] = ux;
-    b.macro[2 * n + c] = uy;
-    b.macro[3 * n + c] = uz;
+    b.macro.ref(0, c) = rho;
+    b.macro.ref(1, c) = ux;
+    b.macro.ref(2, c) = uy;
+    b.macro.ref(3, c) = uz;
     st.interface_mass += b.mass[c];
     ++st.n_interface;
   } else {

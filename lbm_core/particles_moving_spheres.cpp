@@ -188,7 +188,6 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
     BlockState &s = state_[bi];
-    const std::size_t n = b.ncells();
     for (std::size_t c : s.cells) s.next[c] = -1;    // clear the interior marks of solid_cells()
     voxelise_block(b, s);
     for (std::size_t c : s.next_cells) {
@@ -228,14 +227,15 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
       }
       double u[3];
       body_velocity(b, c, k, u);
-      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = u[d];
+      for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
     }
     for (std::size_t c : s.cells) {
       if (s.next[c] >= 0) continue;    // still covered
       b.set_type(c, kGas);
       b.fill[c] = 0.0;
       b.mass[c] = 0.0;
-      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = 0.0;
+      for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, 0.0);
+      b.solid_velocity.release_if_zero(c / b.solid_velocity.row_len());
       ++changed;
     }
   }
@@ -273,7 +273,6 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
       Block &b = blocks[bi];
       BlockState &s = state_[bi];
-      const std::size_t n = b.ncells();
       for (std::size_t c : candidates[bi]) {
         bool gas_nb = false;
         double rho = 0.0;
@@ -306,8 +305,8 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
           b.f(i, c) = feq(i, rho, u[0], u[1], u[2]) + (cnt > 0 ? fneq[i] / cnt : 0.0);
           m += b.f(i, c);
         }
-        b.macro[c] = m;
-        for (int d = 0; d < 3; ++d) b.macro[(d + 1) * n + c] = u[d];
+        b.macro.at(0, c) = m;
+        for (int d = 0; d < 3; ++d) b.macro.at(d + 1, c) = u[d];
         // The new fluid's momentum (sum f^eq c = m u, times the fill of an interface cell) comes
         // from the body.
         double j[3] = {0.0, 0.0, 0.0};
@@ -388,7 +387,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       cl = CellLoad{};
       const SphereState &sp = spheres_[s.owner[sc]];
       const Int3 ls = b.coords(sc);
-      const double us[3] = {b.solid_velocity[sc], b.solid_velocity[n + sc], b.solid_velocity[2 * n + sc]};
+      const double us[3] = {b.solid_velocity.get(0, sc), b.solid_velocity.get(1, sc), b.solid_velocity.get(2, sc)};
       for (int i = 1; i < kQ; ++i) {
         // Fluid cell c = s + c_i pulls direction i from the solid s (as in stream_collide).
         const Int3 lc{ls.x + kCx[i], ls.y + kCy[i], ls.z + kCz[i]};
@@ -544,13 +543,12 @@ double MovingSpheres::solve_implicit(Fluid &fluid, const std::vector<double> &kl
   std::vector<Block> &blocks = fluid.blocks();
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
-    const std::size_t n = b.ncells();
     for (std::size_t c : state_[bi].cells) {
       const int k = state_[bi].owner[c];
       if (!(response_[k].mass > 0.0)) continue;
       double u[3];
       body_velocity(b, c, k, u);
-      for (int d = 0; d < 3; ++d) b.solid_velocity[d * n + c] = u[d];
+      for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
     }
   }
   return dladd;

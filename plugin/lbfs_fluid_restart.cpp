@@ -14,30 +14,34 @@ namespace {
 
 constexpr char kMagic[8] = {'L', 'B', 'F', 'S', 'L', 'A', 'T', '\0'};
 // Cells are moved in slabs of whole z-planes of about this size, so the I/O buffer stays
-// small next to the fluid itself (which holds about 400 bytes per cell).
+// small next to the fluid itself (hundreds of bytes per cell).
 constexpr std::size_t kSlabBytes = std::size_t(32) << 20;
 
 // The kCellValues values of local cell c, in file order.
 void cell_values(const Block &b, std::size_t c, double *v)
 {
-  const std::size_t nc = b.ncells();
   for (int i = 0; i < d3q19::kQ; ++i) *v++ = b.f(i, c);
   *v++ = b.flags[c];
   *v++ = b.fill[c];
   *v++ = b.mass[c];
-  for (int q = 0; q < 4; ++q) *v++ = b.macro[q * nc + c];
-  for (int q = 0; q < 4; ++q) *v++ = b.excess[q * nc + c];
+  // The moments are state of interface cells only, the excess is scratch of one step (both
+  // are held sparsely, block.h): 0 elsewhere, so the file does not depend on which rows a
+  // rank happened to hold.
+  const bool iface = b.type(c) == kInterface;
+  for (int q = 0; q < 4; ++q) *v++ = iface ? b.macro.get(q, c) : 0.0;
+  for (int q = 0; q < 4; ++q) *v++ = 0.0;
 }
 
 void set_cell_values(Block &b, std::size_t c, const double *v)
 {
-  const std::size_t nc = b.ncells();
   for (int i = 0; i < d3q19::kQ; ++i) b.f(i, c) = *v++;
   b.flags[c] = static_cast<std::uint16_t>(*v++);
   b.fill[c] = *v++;
   b.mass[c] = *v++;
-  for (int q = 0; q < 4; ++q) b.macro[q * nc + c] = *v++;
-  for (int q = 0; q < 4; ++q) b.excess[q * nc + c] = *v++;
+  const bool iface = b.type(c) == kInterface;    // the other cells' values are not used
+  for (int q = 0; q < 4; ++q, ++v)
+    if (iface) b.macro.at(q, c) = *v;
+  // v[0..4): the excess, not state (written as 0; files of earlier versions hold scratch)
 }
 
 std::uint64_t mix(std::uint64_t x) // splitmix64's finaliser

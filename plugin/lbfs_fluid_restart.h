@@ -8,7 +8,8 @@
 // File layout (docs/fix_lb_freesurface.md, "Restart"): a 64-byte header (LatticeFileHeader),
 // then for each cell in global order (x fastest, then y, then z) kCellValues doubles in the
 // machine's byte order: the 19 PDFs of the current grid, the flag word, fill, mass, the
-// interface moments (4) and the excess-mass field (4).
+// interface moments (4: rho, u of interface cells, 0 elsewhere) and the excess-mass field (4:
+// scratch of a step, written as 0 and ignored when read).
 
 #include "lbm_core/block.h"
 #include "lbm_core/d3q19.h"

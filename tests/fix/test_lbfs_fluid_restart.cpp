@@ -1,6 +1,7 @@
 // plugin/lbfs_fluid_restart: the lattice side file of fix lb/freesurface. Written by the ranks
 // of MPI_COMM_WORLD in z-slabs, read back in x-slabs on the same ranks and whole on each rank
-// alone (MPI_COMM_SELF): every cell must come back bit for bit, and the bytes on disk must be
+// alone (MPI_COMM_SELF): every cell must come back bit for bit (the interface moments of
+// interface cells only; the excess, scratch, is stored as 0), and the bytes on disk must be
 // the documented layout (64-byte header, then cell g = x + nx (y + ny z) at 64 + 240 g). One
 // lattice has more than 2^31 cells (a 516 GB file, sparse: only a few planes are written), far
 // past the 2 GB that one LAMMPS restart record can hold. Run under mpirun with 2 and 3 ranks.
@@ -40,6 +41,15 @@ double value(long long g, int k)
   return k == 19 ? static_cast<double>((g * 7) % 65536) : static_cast<double>(g) * 64.0 + k + 0.25;
 }
 
+// What the file holds for value k of cell g: the interface moments (22..25) of interface cells
+// only, 0 for the others; the excess (26..29, scratch of a step) always 0.
+double stored(long long g, int k)
+{
+  const bool iface = (static_cast<long long>(value(g, 19)) & 0xFF) == lbfs::kInterface;
+  if (k >= 26 || (k >= 22 && !iface)) return 0.0;
+  return value(g, k);
+}
+
 long long gindex(lbfs::Int3 n, long long x, long long y, long long z)
 {
   return x + n.x * (y + n.y * z);
@@ -63,7 +73,6 @@ lbfs::DomainSpec domain(lbfs::Int3 n)
 void fill(lbfs::Block &b, lbfs::Int3 n)
 {
   const lbfs::Int3 o = b.offset(), e = b.extent();
-  const std::size_t nc = b.ncells();
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {
@@ -73,8 +82,8 @@ void fill(lbfs::Block &b, lbfs::Int3 n)
         b.flags[c] = static_cast<std::uint16_t>(value(g, 19));
         b.fill[c] = value(g, 20);
         b.mass[c] = value(g, 21);
-        for (int q = 0; q < 4; ++q) b.macro[q * nc + c] = value(g, 22 + q);
-        for (int q = 0; q < 4; ++q) b.excess[q * nc + c] = value(g, 26 + q);
+        for (int q = 0; q < 4; ++q) b.macro.at(q, c) = value(g, 22 + q);
+        for (int q = 0; q < 4; ++q) b.excess.at(q, c) = value(g, 26 + q);
       }
 }
 
@@ -82,7 +91,6 @@ void fill(lbfs::Block &b, lbfs::Int3 n)
 long long wrong_cells(const lbfs::Block &b, lbfs::Int3 n)
 {
   const lbfs::Int3 o = b.offset(), e = b.extent();
-  const std::size_t nc = b.ncells();
   long long bad = 0;
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
@@ -93,8 +101,7 @@ long long wrong_cells(const lbfs::Block &b, lbfs::Int3 n)
             b.flags[c] == value(g, 19) && b.fill[c] == value(g, 20) && b.mass[c] == value(g, 21);
         for (int i = 0; i < 19; ++i) ok = ok && b.f(i, c) == value(g, i);
         for (int q = 0; q < 4; ++q)
-          ok = ok && b.macro[q * nc + c] == value(g, 22 + q) &&
-               b.excess[q * nc + c] == value(g, 26 + q);
+          ok = ok && b.macro.get(q, c) == stored(g, 22 + q) && b.excess.get(q, c) == 0.0;
         bad += !ok;
       }
   return bad;
@@ -110,7 +117,7 @@ bool cell_on_disk_is(const std::string &path, lbfs::Int3 n, long long x, long lo
   in.read(reinterpret_cast<char *>(v), sizeof v);
   if (!in) return false;
   for (int k = 0; k < lbfs::kCellValues; ++k)
-    if (v[k] != value(g, k)) return false;
+    if (v[k] != stored(g, k)) return false;
   return true;
 }
 

@@ -28,7 +28,11 @@ Fields fields_of(Fluid &fluid)
     const std::size_t n = d3q19::kQ * b.ncells();
     out.emplace_back(b.pdf(), b.pdf() + n);
     out.emplace_back(b.pdf_next(), b.pdf_next() + n);
-    for (const std::vector<double> *v : {&b.fill, &b.mass, &b.macro}) out.push_back(*v);
+    for (const std::vector<double> *v : {&b.fill, &b.mass}) out.push_back(*v);
+    std::vector<double> macro(4 * b.ncells());    // the sparse moments, every cell
+    for (std::size_t c = 0; c < b.ncells(); ++c)
+      for (int k = 0; k < 4; ++k) macro[4 * c + k] = b.macro.get(k, c);
+    out.push_back(macro);
     // df_moments are defined where A != 0 only (a vector holding a forced cell writes all
     // its lanes, so elsewhere they depend on the vector width)
     std::vector<double> dfm(b.df_moments.size(), 0.0);

@@ -294,7 +294,7 @@ TEST(MovingSolid, CouetteFromLaddTermIsLinear)
   fluid->enable_moving_solids();
   fluid->record_solid_force();
   for (Block &b : fluid->blocks())
-    for (std::size_t n = 0; n < b.ncells(); ++n) b.solid_velocity[n] = u_wall;    // x component
+    for (std::size_t n = 0; n < b.ncells(); ++n) b.solid_velocity.at(0, n) = u_wall;    // x component
   fluid->initialize([&](Int3 c) {
     CellInit ci;
     ci.type = c.z == h ? kMovingSolid : kLiquid;

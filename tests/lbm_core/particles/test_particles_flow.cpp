@@ -233,7 +233,7 @@ TEST(ParticlesStresslet, FixedSphereInCouetteMatchesBatchelor)
       for (int y = 0; y < e.y; ++y)
         for (int x = 0; x < e.x; ++x) {
           const std::size_t c = b.index(x, y, z);
-          b.solid_velocity[c] = o.y + y == 0 ? -U : U;    // plates at y = 0 and Ly - 1
+          b.solid_velocity.at(0, c) = o.y + y == 0 ? -U : U;    // plates at y = 0 and Ly - 1
         }
   }
   fluid->initialize([&](Int3 g) {

@@ -207,7 +207,7 @@ TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
   const double uw[3] = {0.02, -0.01, 0.015};
   for (Block &b : fluid->blocks())
     for (std::size_t n = 0; n < b.ncells(); ++n)
-      for (int d = 0; d < 3; ++d) b.solid_velocity[d * b.ncells() + n] = uw[d];
+      for (int d = 0; d < 3; ++d) b.solid_velocity.at(d, n) = uw[d];
   fluid->initialize([](Int3 g) {
     CellInit c;
     c.type = g.z == 3 ? kMovingSolid : kLiquid;    // a moving plate under the particle
