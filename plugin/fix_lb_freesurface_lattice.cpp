@@ -292,6 +292,30 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
     est[0] /= u_scale_;
   }
 
+  // What the lattice holds (Block::bytes_by_field, capacities summed over ranks; the couplings'
+  // own lists are not counted). Collective.
+  std::string memory;
+  if (!units_printed_) {
+    // The rows the first step will hold for the interface moments (it would do this itself).
+    for (lbfs::Block &b : impl_->fluid->blocks()) b.hold_surface_rows();
+    const auto fields = impl_->fluid->blocks().front().bytes_by_field();
+    std::vector<double> bytes(fields.size(), 0.0);
+    for (const lbfs::Block &b : impl_->fluid->blocks()) {
+      const auto bf = b.bytes_by_field();
+      for (std::size_t k = 0; k < bf.size(); ++k) bytes[k] += static_cast<double>(bf[k].second);
+    }
+    LBFS_MPI(MPI_Allreduce, MPI_IN_PLACE, bytes.data(), static_cast<int>(bytes.size()), MPI_DOUBLE,
+             MPI_SUM, world);
+    const double cells = static_cast<double>(nglobal_[0]) * nglobal_[1] * nglobal_[2];
+    double total = 0.0;
+    std::string list;
+    for (std::size_t k = 0; k < bytes.size(); ++k) {
+      total += bytes[k];
+      if (bytes[k] > 0.0) list += fmt::format("{}{} {:.1f}", list.empty() ? "" : ", ", fields[k].first, bytes[k] / cells);
+    }
+    memory = fmt::format("  lattice memory: {:.1f} MB = {:.1f} bytes per cell (fields, bytes per cell: {})\n",
+                         total / 1e6, total / cells, list);
+  }
   if (!units_printed_ && comm->me == 0) {
     utils::logmesg(
         lmp,
@@ -311,6 +335,7 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
         !(coupled_bit_ | bb_bit_) ? "no coupled body"
         : est[1] > 0.0            ? "Stokes settling speed F/(6 pi mu R)"
                                   : "free fall over the liquid depth, sqrt(2 a H)");
+    utils::logmesg(lmp, memory);
   }
   units_printed_ = true;
   check_body_speed(body, true);
