@@ -351,10 +351,12 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   if (!std::isfinite(rho) || !std::isfinite(u2) || !(rho > 0.0)) st.non_finite = true;
   if (iface) {
     b.mass[c] += dm;
-    b.macro.ref(0, c) = rho;
-    b.macro.ref(1, c) = ux;
-    b.macro.ref(2, c) = uy;
-    b.macro.ref(3, c) = uz;
+    double *mc = b.macro.ref_cell(c);
+    const std::size_t ms = b.macro.row_len();
+    mc[0] = rho;
+    mc[ms] = ux;
+    mc[2 * ms] = uy;
+    mc[3 * ms] = uz;
     st.interface_mass += b.mass[c];
     ++st.n_interface;
   } else {

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace lbfs {
 namespace {
 
@@ -33,8 +35,8 @@ TEST(RowField, RowsNotHeldReadZeroAndCostNothing)
   EXPECT_LT(f.bytes(), 10 * 4 + 4 * 3 * 16 * 8u + 64);
   // A row of zeros is released (it reads the same); a row with a value is kept.
   f.set(0, 7 * 16, 0.0);
-  f.release_if_zero(7);
-  f.release_if_zero(5);
+  f.release_if_empty(7);
+  f.release_if_empty(5);
   EXPECT_EQ(f.rows_held(), 1u);
   EXPECT_EQ(f.get(1, 5 * 16 + 3), 2.5);
   // hold_rows: exactly the masked rows; released values are gone, new rows (the freed slot
@@ -46,6 +48,41 @@ TEST(RowField, RowsNotHeldReadZeroAndCostNothing)
   for (int c = 0; c < 16; ++c) EXPECT_EQ(f.get(1, 2 * 16 + c), 0.0);
   f.ref(2, 9 * 16 + 15) = 4.0;
   EXPECT_EQ(f.get(2, 9 * 16 + 15), 4.0);
+}
+
+TEST(RowField, RowOfIsTheIntegerQuotient)
+{
+  // row_of() multiplies by a rounded reciprocal: it must equal c / len for every cell index,
+  // including the last cell of each row and the first of the next, up to 2^32 cells (the
+  // longest rows reach it with few rows: 4 bytes of slots per row are allocated).
+  for (std::size_t len : {8u, 16u, 104u, 192u, 200u, 1000u, 4096u, 65536u}) {
+    RowField f;
+    const std::size_t rows = std::min(((std::size_t(1) << 32) - 1) / len, std::size_t(1) << 20);
+    f.init(1, len, rows);
+    for (std::size_t r : {std::size_t(0), std::size_t(1), std::size_t(7), rows / 3, rows / 2, rows - 1})
+      for (std::size_t c : {r * len, r * len + len / 2, r * len + len - 1})
+        ASSERT_EQ(f.row_of(c), c / len) << "len " << len << " cell " << c;
+  }
+  RowField big;    // rows longer than 2^16 and more than 2^32 cells: plain division
+  big.init(1, 70000, 70000);
+  const std::size_t c = (std::size_t(1) << 32) + 12345;
+  EXPECT_EQ(big.row_of(c), c / 70000);
+}
+
+TEST(RowField, IntegerFieldWithAnEmptyValue)
+{
+  // MovingSpheres' owner map: -1 where no row is held, a row of -1 is released.
+  BasicRowField<int> f(-1);
+  f.init(1, 8, 4);
+  EXPECT_EQ(f.get(0, 13), -1);
+  f.set(0, 13, -1);
+  EXPECT_EQ(f.rows_held(), 0u);
+  f.set(0, 13, 2);
+  EXPECT_EQ(f.get(0, 13), 2);
+  EXPECT_EQ(f.get(0, 12), -1);    // the rest of the new row is empty, not 0
+  f.set(0, 13, -1);
+  f.release_if_empty(1);
+  EXPECT_EQ(f.rows_held(), 0u);
 }
 
 TEST(RowField, FlatInterfaceHoldsThreeLayersOfRows)
