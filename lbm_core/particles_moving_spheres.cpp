@@ -27,8 +27,8 @@ MovingSpheres::MovingSpheres(Fluid &fluid, MovingSphereOptions options) : opt_(o
   fluid.enable_moving_solids();
   for (const Block &b : fluid.blocks()) {
     BlockState s;
-    s.owner.assign(b.ncells(), -1);
-    s.next.assign(b.ncells(), -1);
+    s.owner.init(1, static_cast<std::size_t>(b.stride_extent().x), b.nrows());
+    s.next.init(1, static_cast<std::size_t>(b.stride_extent().x), b.nrows());
     state_.push_back(std::move(s));
   }
 }
@@ -94,7 +94,7 @@ long long MovingSpheres::solid_cells(std::size_t k) const
   // by the owner array over interior cells through the stored indices.
   for (const BlockState &s : state_)
     for (std::size_t c : s.cells)
-      if (s.owner[c] == static_cast<int>(k) && s.next[c] == -2) ++cnt;    // marked interior
+      if (s.owner.get(0, c) == static_cast<int>(k) && s.next.get(0, c) == -2) ++cnt;    // marked interior
   return cnt;
 }
 
@@ -130,10 +130,10 @@ void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
           for (int x = lo[0]; x <= hi[0]; ++x, ++c) {
             const double dx = x + o.x - cen[0];
             if (dx * dx + dy * dy + dz * dz >= r2) continue;
-            if (s.next[c] >= 0) continue;
+            if (s.next.get(0, c) >= 0) continue;
             const std::uint8_t t = b.type(c);
-            if (is_solid(t) && s.owner[c] < 0) continue;    // wall, obstacle, foreign solid
-            s.next[c] = static_cast<int>(k);
+            if (is_solid(t) && s.owner.get(0, c) < 0) continue;    // wall, obstacle, foreign solid
+            s.next.set(0, c, static_cast<int>(k));
             s.next_cells.push_back(c);
           }
         }
@@ -188,13 +188,13 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
     BlockState &s = state_[bi];
-    for (std::size_t c : s.cells) s.next[c] = -1;    // clear the interior marks of solid_cells()
+    for (std::size_t c : s.cells) s.next.set(0, c, -1);    // clear the interior marks of solid_cells()
     voxelise_block(b, s);
     for (std::size_t c : s.next_cells) {
-      const int k = s.next[c];
+      const int k = s.next.get(0, c);
       const Int3 l = b.coords(c);
       const bool interior = b.is_interior(l.x, l.y, l.z);
-      if (s.owner[c] < 0) {    // newly covered
+      if (s.owner.get(0, c) < 0) {    // newly covered
         const std::uint8_t t = b.type(c);
         if (interior) {
           double m = 0.0;
@@ -230,18 +230,18 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
       for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
     }
     for (std::size_t c : s.cells) {
-      if (s.next[c] >= 0) continue;    // still covered
+      if (s.next.get(0, c) >= 0) continue;    // still covered
       b.set_type(c, kGas);
       b.fill[c] = 0.0;
       b.mass[c] = 0.0;
       for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, 0.0);
-      b.solid_velocity.release_if_zero(c / b.solid_velocity.row_len());
+      b.solid_velocity.release_if_empty(b.solid_velocity.row_of(c));
       ++changed;
     }
   }
   changed = halo.sum(changed);
 
-  auto pending = [](const BlockState &s, std::size_t c) { return s.owner[c] >= 0 && s.next[c] < 0; };
+  auto pending = [](const BlockState &s, std::size_t c) { return s.owner.get(0, c) >= 0 && s.next.get(0, c) < 0; };
   if (changed > 0) {
     // Phase 2: an uncovered interior cell with a fluid neighbour that was fluid before this
     // call becomes fluid (provisionally kLiquid), otherwise it stays gas.
@@ -299,7 +299,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         }
         rho = cnt > 0 ? rho / cnt : rho_gas;
         double u[3];
-        body_velocity(b, c, s.owner[c], u);
+        body_velocity(b, c, s.owner.get(0, c), u);
         double m = 0.0;
         for (int i = 0; i < kQ; ++i) {
           b.f(i, c) = feq(i, rho, u[0], u[1], u[2]) + (cnt > 0 ? fneq[i] / cnt : 0.0);
@@ -316,7 +316,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
           j[2] += b.f(i, c) * kCz[i];
         }
         if (conserve)
-          add_exchange(b, c, s.owner[c], j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
+          add_exchange(b, c, s.owner.get(0, c), j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
         if (gas_nb) {
           const double phi = opt_.uncovered_interface_fill;
           b.set_type(c, kInterface);
@@ -342,13 +342,25 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     Block &b = blocks[bi];
     BlockState &s = state_[bi];
     for (std::size_t c : s.cells)
-      if (s.next[c] < 0) s.owner[c] = -1;
-    for (std::size_t c : s.next_cells) s.owner[c] = s.next[c];
+      if (s.next.get(0, c) < 0) s.owner.set(0, c, -1);
+    for (std::size_t c : s.next_cells) s.owner.set(0, c, s.next.get(0, c));
     std::swap(s.cells, s.next_cells);
     // Mark interior solid cells (next = -2) for solid_cells(); cleared at the next call.
     for (std::size_t c : s.cells) {
       const Int3 l = b.coords(c);
-      s.next[c] = b.is_interior(l.x, l.y, l.z) ? -2 : -1;
+      s.next.set(0, c, b.is_interior(l.x, l.y, l.z) ? -2 : -1);
+    }
+    // Rows left with no cell of a body read -1 without being held (lists are in row order,
+    // so each row is checked about once).
+    for (const std::vector<std::size_t> *list : {&s.cells, &s.next_cells}) {
+      std::size_t last = static_cast<std::size_t>(-1);
+      for (std::size_t c : *list) {
+        const std::size_t r = s.owner.row_of(c);
+        if (r == last) continue;
+        last = r;
+        s.owner.release_if_empty(r);
+        s.next.release_if_empty(r);
+      }
     }
   }
   if (conserve) fluid.add_to_excess_pool(stats_.covered_mass - stats_.uncovered_mass);
@@ -385,7 +397,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       const std::size_t sc = s.cells[static_cast<std::size_t>(j)];
       CellLoad &cl = s.partial[static_cast<std::size_t>(j)];
       cl = CellLoad{};
-      const SphereState &sp = spheres_[s.owner[sc]];
+      const SphereState &sp = spheres_[s.owner.get(0, sc)];
       const Int3 ls = b.coords(sc);
       const double us[3] = {b.solid_velocity.get(0, sc), b.solid_velocity.get(1, sc), b.solid_velocity.get(2, sc)};
       for (int i = 1; i < kQ; ++i) {
@@ -438,7 +450,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
     for (std::size_t j = 0; j < s.cells.size(); ++j) {
       const CellLoad &cl = s.partial[j];
       if (cl.links == 0) continue;
-      SphereLoad &load = loads_[s.owner[s.cells[j]]];
+      SphereLoad &load = loads_[s.owner.get(0, s.cells[j])];
       for (int d = 0; d < 3; ++d) {
         load.force[d] += cl.force[d];
         load.torque[d] += cl.torque[d];
@@ -446,7 +458,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       ladd += cl.ladd;
       links += cl.links;
       if (implicit) {
-        double *q = &kl[42 * static_cast<std::size_t>(s.owner[s.cells[j]])];
+        double *q = &kl[42 * static_cast<std::size_t>(s.owner.get(0, s.cells[j]))];
         for (int x = 0; x < 36; ++x) q[x] += cl.k[x];
         for (int x = 0; x < 6; ++x) q[36 + x] += cl.l[x];
       }
@@ -544,7 +556,7 @@ double MovingSpheres::solve_implicit(Fluid &fluid, const std::vector<double> &kl
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
     for (std::size_t c : state_[bi].cells) {
-      const int k = state_[bi].owner[c];
+      const int k = state_[bi].owner.get(0, c);
       if (!(response_[k].mass > 0.0)) continue;
       double u[3];
       body_velocity(b, c, k, u);

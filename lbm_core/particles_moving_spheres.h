@@ -116,8 +116,9 @@ class MovingSpheres : public Coupling {
     double l[6] = {};     // Ladd mass into liquid cells per unit (v, omega)
   };
   struct BlockState {
-    std::vector<int> owner;        // sphere covering the cell (-1: none), ghosts included
-    std::vector<int> next;         // scratch for the new voxelisation
+    // Per cell, held only on the rows the bodies touch (row_field.h; -1 elsewhere):
+    BasicRowField<int> owner{-1};    // sphere covering the cell (-1: none), ghosts included
+    BasicRowField<int> next{-1};     // scratch for the new voxelisation
     std::vector<std::size_t> cells, next_cells;
     std::vector<CellLoad> partial;    // per entry of cells, scratch of compute_loads()
   };
