@@ -149,6 +149,6 @@ double FixLBFSFreeSurface::memory_usage()
   double bytes = (kCols + 6.0 + kImmersed) * sizeof(double) * nmax_;
   if (impl_ && impl_->fluid)
     for (const lbfs::Block &b : impl_->fluid->blocks())
-      bytes += static_cast<double>(b.ncells()) * (2 * 19 + 1 + 1 + 4 + 4) * sizeof(double);
+      bytes += static_cast<double>(b.bytes());
   return bytes;
 }
