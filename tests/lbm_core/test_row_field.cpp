@@ -110,7 +110,7 @@ TEST(RowField, FlatInterfaceHoldsThreeLayersOfRows)
   std::size_t sum = 0;
   for (const auto &f : b.bytes_by_field()) sum += f.second;
   EXPECT_EQ(b.bytes(), sum);
-  EXPECT_GE(b.bytes(), (19 * 2 * 8 + 2 + 8 + 8) * b.ncells());
+  EXPECT_GE(b.bytes(), (19 * 8 + 2 + 8 + 8) * b.ncells());    // one PDF array (Block::pdf)
 }
 
 double code(int x, int y, int z) { return 1.0 + x + 100.0 * y + 10000.0 * z; }
