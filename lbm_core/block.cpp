@@ -66,8 +66,7 @@ void Block::enable_node_force()
 
 void Block::enable_direct_forcing()
 {
-  if (df_coef.empty()) df_coef.assign(4 * n_, 0.0);
-  if (df_moments.empty()) df_moments.assign(4 * n_, 0.0);
+  if (df_slot.empty()) df_slot.assign(n_, 0);
 }
 
 void Block::enable_moving_solids()

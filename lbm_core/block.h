@@ -91,15 +91,21 @@ class Block {
   // Momentum exchange per moving-solid node, recorded by stream_collide only once enabled (tests
   // compare it with MovingSpheres' loads); 3 x ncells.
   std::vector<double> solid_force;
-  // Direct forcing, applied inside the stream-collide kernel (particles_direct_forcing.h):
-  // df_coef: A = sum of node weights w over the particles covering the node (0 elsewhere),
-  // ncells values, then B = sum of w u_p, 3 per cell interleaved (B of cell c at n + 3c + d);
-  // df_moments, written by the kernel where A != 0: rho and the velocity u_f the collision would
-  // see without the particles, 4 per cell interleaved (at 4c + k). The kernel reads A of every
-  // cell as one stream; interleaving B and the moments keeps a node's data in one cache line
-  // (measured: 8 separate streams slowed the kernel and the load sums). Empty until enabled.
-  std::vector<double> df_coef;
-  std::vector<double> df_moments;
+  // Direct forcing, applied inside the stream-collide kernel (particles_direct_forcing.h), stored
+  // only for the forced nodes: df_slot (ncells) is 0 where no particle covers the cell, else
+  // 1 + the cell's slot in df_pool, which holds 8 doubles per slot: A = sum of the node weights w
+  // of the particles covering it (> 0), B = sum of w u_p (3), written before the kernel; then rho
+  // and the velocity u_f the collision would see without the particles (3), written by the
+  // kernel. A node's data is one 64-byte line; the kernel reads a 4-byte stream for every cell.
+  // Slots are rebuilt by DirectForcing every step and stay valid until its next call. Empty until
+  // enabled.
+  std::vector<std::int32_t> df_slot;
+  std::vector<double> df_pool;
+  // The 8 pool values of cell n, or nullptr where no particle covers it (or not enabled).
+  const double *df_node(std::size_t n) const
+  {
+    return df_slot.empty() || df_slot[n] == 0 ? nullptr : df_pool.data() + 8 * (static_cast<std::size_t>(df_slot[n]) - 1);
+  }
 
   // Links from box-wall ghost cells into this block (source s, receiver c, direction i; for free
   // slip the mirror cell sm and direction im; face: where each momentum component goes), grouped

@@ -15,7 +15,7 @@ namespace lbfs {
 // stream-collide sweep and every after_stream right after it:
 //  before_stream: after the previous step's halo exchange: re-voxelise moving solids (cell
 //    types, solid_velocity, cover/uncover with mass from/to the pool via
-//    Fluid::add_to_excess_pool), write node_force / df_coef. Must leave ghosts consistent
+//    Fluid::add_to_excess_pool), write node_force / df_slot, df_pool. Must leave ghosts consistent
 //    (exchange what it changes: kFlags, kSolidVelocity, kNodeForce, kPdf of uncovered cells).
 //  after_stream: right after stream-collide (e.g. sum the particle loads from its moments).
 class Coupling {

@@ -193,8 +193,7 @@ CellSample Fluid::sample(const Block &b, std::size_t c) const
     double F = params_.rho0 * params_.gravity[d] * wf;
     if (!b.node_force.empty()) F += b.node_force[d * n + c];
     // Direct forcing's reaction of the last step, as the kernel applied it.
-    if (!b.df_coef.empty() && b.df_coef[c] != 0.0)
-      F -= b.df_moments[4 * c] * (b.df_coef[c] * b.df_moments[4 * c + 1 + d] - b.df_coef[n + 3 * c + d]);
+    if (const double *q = b.df_node(c)) F -= q[4] * (q[0] * q[5 + d] - q[1 + d]);
     s.u[d] = (j[d] - 0.5 * F) / r;
   }
   return s;

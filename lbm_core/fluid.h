@@ -80,7 +80,7 @@ class Fluid {
   // Per-node external force (lattice units, force per cell); the coupling writes it between
   // steps through Block::node_force and it is applied unweighted through the Guo term.
   void enable_node_force();
-  // Direct forcing inside the kernel: allocates Block::df_coef / df_moments.
+  // Direct forcing inside the kernel: allocates Block::df_slot (df_pool grows with the nodes).
   void enable_direct_forcing();
   // Moving bounce-back solids: allocates Block::solid_velocity.
   void enable_moving_solids();

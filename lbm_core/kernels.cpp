@@ -28,9 +28,8 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   const double *nfx = kNodeForce ? nf + base : nullptr;
   const double *nfy = kNodeForce ? nf + n + base : nullptr;
   const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
-  const double *dfc = kDF ? b.df_coef.data() + base : nullptr;
-  const double *dfb = kDF ? b.df_coef.data() + n + 3 * base : nullptr;
-  double *dfm = kDF ? const_cast<double *>(b.df_moments.data()) + 4 * base : nullptr;
+  const std::int32_t *dfs = kDF ? b.df_slot.data() + base : nullptr;
+  double *pool = kDF ? const_cast<double *>(b.df_pool.data()) : nullptr;    // cell slot s: pool + 8 (s - 1)
   double m = 0.0, um = 0.0;
   // Explicit SIMD: the 19 PDFs of kW8 cells stay in registers (GCC's own vectorisation of a
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
@@ -77,17 +76,20 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
       fz += t[2];
     }
     if (kDF) {
-      V A = V{} + 0.0;
-      load_lanes(A, dfc + x0, len);
       bool any = false;
-      for (int l = 0; l < kW8; ++l) any = any || A[l] != 0.0;
-      if (any) {    // most vectors hold no particle node: skip the other 7 streams
-        V B[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0}, mom[4];
+      for (int l = 0; l < len; ++l) any = any || dfs[x0 + l] != 0;
+      if (any) {    // most vectors hold no particle node; lanes without one get A = B = 0
+        V A = V{} + 0.0, B[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0}, mom[4];
         for (int l = 0; l < len; ++l)
-          for (int d = 0; d < 3; ++d) B[d][l] = dfb[3 * (x0 + l) + d];
+          if (const std::int32_t s = dfs[x0 + l]) {
+            const double *q = pool + 8 * (static_cast<std::size_t>(s) - 1);
+            A[l] = q[0];
+            for (int d = 0; d < 3; ++d) B[d][l] = q[1 + d];
+          }
         direct_forcing(rho, jx, jy, jz, fx, fy, fz, A, B[0], B[1], B[2], mom);
         for (int l = 0; l < len; ++l)
-          for (int k = 0; k < 4; ++k) dfm[4 * (x0 + l) + k] = mom[k][l];
+          if (const std::int32_t s = dfs[x0 + l])
+            for (int k = 0; k < 4; ++k) pool[8 * (static_cast<std::size_t>(s) - 1) + 4 + k] = mom[k][l];
       }
     }
     const V u2 = collide_lanes(f, rho, jx, jy, jz, fx, fy, fz, p);
@@ -197,7 +199,7 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
     row_gas[r] = gas;
   }
   const double *nf = b.node_force.empty() ? nullptr : b.node_force.data();
-  const bool df = !b.df_coef.empty();
+  const bool df = !b.df_slot.empty();
 
   KernelStats total;
   double lm = 0.0, im = 0.0, um = 0.0, ff[18] = {}, of[3] = {};

@@ -31,11 +31,11 @@ struct KernelStats {
 // Fused pull-stream + collide from the current grid into the next grid for all interior cells;
 // interface cells also exchange mass (Koerner, with Thuerey's table), reconstruct links from gas,
 // and store rho and u in Block::macro. Wall, obstacle and moving-solid links bounce back.
-// Cells with direct-forcing coefficients (Block::df_coef, A != 0) add the particles' reaction
-// to their force and store rho and the particle-free velocity in Block::df_moments.
+// Cells with a direct-forcing slot (Block::df_slot != 0) add the particles' reaction to their
+// force and store rho and the particle-free velocity in the slot (Block::df_pool).
 // Box-wall ghost cells are first prefilled with the populations their neighbours pull.
-// Reads: pdf (with ghosts), flags, fill (with ghosts), node_force, solid_velocity, df_coef.
-// Writes: pdf_next (interior), mass and macro (interface cells), df_moments (forced cells),
+// Reads: pdf (with ghosts), flags, fill (with ghosts), node_force, solid_velocity, df_slot/df_pool.
+// Writes: pdf_next (interior), mass and macro (interface cells), df_pool moments (forced cells),
 // pdf slots of box-wall ghosts, solid_force where allocated (Fluid::record_solid_force; atomic
 // adds, ghost solid nodes included: reverse_add(kSolidForce) afterwards).
 KernelStats stream_collide(Block &b, const KernelParams &p);

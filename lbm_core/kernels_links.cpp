@@ -335,11 +335,10 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   double F[3] = {p.force[0] * wf, p.force[1] * wf, p.force[2] * wf};
   if (!b.node_force.empty())
     for (int d = 0; d < 3; ++d) F[d] += b.node_force[d * n + c];
-  if (!b.df_coef.empty() && b.df_coef[c] != 0.0) {
+  if (const double *q = b.df_node(c)) {
     double mom[4];
-    direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], b.df_coef[c], b.df_coef[n + 3 * c],
-                   b.df_coef[n + 3 * c + 1], b.df_coef[n + 3 * c + 2], mom);
-    for (int k = 0; k < 4; ++k) b.df_moments[4 * c + k] = mom[k];
+    direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], q[0], q[1], q[2], q[3], mom);
+    for (int k = 0; k < 4; ++k) const_cast<double *>(q)[4 + k] = mom[k];
   }
   const double inv = 1.0 / rho;
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,

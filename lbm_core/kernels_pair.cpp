@@ -96,7 +96,7 @@ bool pair_step_applies(const Block &b)
   const DomainSpec &dom = b.domain();
   for (int d = 0; d < 3; ++d)
     if (!dom.periodic(d) || b.extent()[d] != dom.size[d]) return false;    // one periodic block
-  if (!b.node_force.empty() || !b.df_coef.empty() || !b.solid_velocity.empty()) return false;
+  if (!b.node_force.empty() || !b.df_slot.empty() || !b.solid_velocity.empty()) return false;
   const Int3 e = b.extent();
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)

@@ -20,6 +20,11 @@ DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(
 {
   fluid.enable_direct_forcing();
   nblocks_ = fluid.blocks().size();
+  for (const Block &b : fluid.blocks())
+    if (b.ncells() > 0xFFFFFFFFu)
+      throw Error("lbfs::DirectForcing: a block of " + std::to_string(b.ncells()) +
+                  " cells (ghosts included); at most 2^32 - 1 are supported (split the lattice over more blocks)");
+  claims_.resize(nblocks_);
 }
 
 void DirectForcing::set_particles(const SphereState *p, std::size_t n)
@@ -84,10 +89,6 @@ void DirectForcing::before_stream(Fluid &fluid)
   std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   stats_ = DirectForcingStats{};
-  // This call's lists become last call's; the new lists reuse the capacity of older ones.
-  lists_.swap(old_);
-  std::swap(old_n_, last_n_);
-  last_n_ = np;
   lists_.resize(nblocks_ * np);
 
   long long nl = 0, ni = 0, ns = 0;
@@ -103,7 +104,21 @@ void DirectForcing::before_stream(Fluid &fluid)
   stats_.nodes_liquid = nl;
   stats_.nodes_interface = ni;
   stats_.nodes_skipped = ns;
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) scatter_block(blocks[bi], bi);
+  // Every node gets a slot of its own (the pool is sized by nodes, not by distinct cells: a few
+  // slots of overlapping particles stay unused), in particle order per block.
+  first_.resize(nblocks_ * np);
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < np; ++k) {
+      first_[bi * np + k] = total;
+      total += lists_[bi * np + k].e.size();
+    }
+    if (total >= 0x7FFFFFFFu)
+      throw Error("lbfs::DirectForcing: " + std::to_string(total) +
+                  " particle nodes on one block; at most 2^31 - 2 are supported (split the lattice over more blocks)");
+    blocks[bi].df_pool.resize(8 * total);
+    scatter_block(blocks[bi], bi);
+  }
   for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
   pending_ = true;
 }
@@ -137,6 +152,16 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
     particles::for_each_image_box(b.domain(), o, e, 0, p.x, p.radius, [&](const double cen[3], const int lo[3], const int hi[3]) {
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y) {
+          // Rows are far apart in memory: ask for the flags (and fill) of the row two ahead.
+          {
+            const int y2 = y + 2 <= hi[1] ? y + 2 : lo[1] + (y + 2 - hi[1] - 1);
+            const int z2 = y + 2 <= hi[1] ? z : z + 1;
+            if (z2 <= hi[2]) {
+              const std::size_t c2 = b.index(lo[0], y2, z2);
+              __builtin_prefetch(b.flags.data() + c2);
+              __builtin_prefetch(b.flags.data() + c2 + (hi[0] - lo[0]));
+            }
+          }
           const double ry = y + o.y - cen[1], rz = z + o.z - cen[2];
           for (int x = lo[0]; x <= hi[0]; ++x) {
             const double rx = x + o.x - cen[0];
@@ -163,7 +188,10 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
             im.weighted_r[0] += w * rx;
             im.weighted_r[1] += w * ry;
             im.weighted_r[2] += w * rz;
-            list.e.push_back(Entry{c, w, {rx, ry, rz}});
+            // A node of weight 0 (an interface cell with fill <= 0) adds exactly +-0 to every
+            // sum (A, B and the loads, none of which can be -0): it gets no slot.
+            if (!(w > 0.0)) continue;
+            list.e.push_back(Entry{static_cast<std::uint32_t>(c), 0, w, {rx, ry, rz}});
             list.cmin = std::min(list.cmin, c);
             list.cmax = std::max(list.cmax, c);
           }
@@ -174,48 +202,67 @@ void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStat
   immersion_[k] = im;
 }
 
-// df_coef of block bi: clear last call's nodes, add this call's A = w and B = w u_p. Threads own
-// disjoint ranges of cell indices and walk all particles in index order, so every cell receives
-// its contributions in particle order whatever the number of threads.
+// Slots of block bi: clear last call's, then give each node of this call its pool slot. The
+// first particle (in index order) covering a cell claims it with its own slot, A = w, B = w u_p;
+// later particles add their w and w u_p to that slot. Threads own disjoint ranges of cell indices
+// and walk all particles in index order, so every cell receives its contributions in particle
+// order whatever the number of threads; no atomics.
 void DirectForcing::scatter_block(Block &b, std::size_t bi)
 {
   const std::size_t n = b.ncells();
-  double *A = b.df_coef.data();
+  std::int32_t *S = b.df_slot.data();
+  double *P = b.df_pool.data();
   const std::size_t np = parts_.size();
-#pragma omp parallel if (n > kOmpMinCells)
+  std::vector<std::vector<std::uint32_t>> &claims = claims_[bi];
+  const bool par = n > kOmpMinCells;
+  if (claims.size() < static_cast<std::size_t>(par ? omp_get_max_threads() : 1))
+    claims.resize(static_cast<std::size_t>(par ? omp_get_max_threads() : 1));
+  const long long nclaims = static_cast<long long>(claims.size());
+#pragma omp parallel if (par)
   {
+#pragma omp for schedule(static)
+    for (long long t = 0; t < nclaims; ++t) {
+      std::vector<std::uint32_t> &cl = claims[static_cast<std::size_t>(t)];
+      const std::size_t m = cl.size();
+      for (std::size_t j = 0; j < m; ++j) {
+        if (j + kAhead < m) __builtin_prefetch(S + cl[j + kAhead], 1);
+        S[cl[j]] = 0;
+      }
+      cl.clear();
+    }    // implicit barrier: all of last call's slots are cleared
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t clo = n / nt * t + std::min(t, n % nt);
     const std::size_t chi = clo + n / nt + (t < n % nt ? 1 : 0);
-    auto visit = [&](const NodeList &l, auto &&op) {
-      if (l.e.empty() || l.cmax < clo || l.cmin >= chi) return;
-      if (l.cmin >= clo && l.cmax < chi) {
-        const std::size_t m = l.e.size();
-        for (std::size_t j = 0; j < m; ++j) {
-          if (j + kAhead < m) {
-            __builtin_prefetch(A + l.e[j + kAhead].cell, 1);
-            __builtin_prefetch(A + n + 3 * l.e[j + kAhead].cell, 1);
-          }
-          op(l.e[j]);
-        }
-      } else {
-        for (const Entry &en : l.e)
-          if (en.cell >= clo && en.cell < chi) op(en);
-      }
-    };
-    for (std::size_t k = 0; k < old_n_; ++k)
-      visit(old_[bi * old_n_ + k], [&](const Entry &en) {
-        A[en.cell] = 0.0;
-        for (int d = 0; d < 3; ++d) A[n + 3 * en.cell + d] = 0.0;
-      });
+    std::vector<std::uint32_t> &mine = claims[t];
     for (std::size_t k = 0; k < np; ++k) {
+      NodeList &l = lists_[bi * np + k];
+      if (l.e.empty() || l.cmax < clo || l.cmin >= chi) continue;
       const SphereState &p = parts_[k];
-      visit(lists_[bi * np + k], [&](const Entry &en) {
+      const std::size_t g0 = first_[bi * np + k];
+      const bool whole = l.cmin >= clo && l.cmax < chi;
+      const std::size_t m = l.e.size();
+      for (std::size_t j = 0; j < m; ++j) {
+        Entry &en = l.e[j];
+        if (j + kAhead < m) __builtin_prefetch(S + l.e[j + kAhead].cell, 1);
+        if (!whole && (en.cell < clo || en.cell >= chi)) continue;
         const Eigen::Vector3d u = p.v + p.omega.cross(en.r);    // u_p at the node
-        A[en.cell] += en.w;
-        for (int d = 0; d < 3; ++d) A[n + 3 * en.cell + d] += en.w * u[d];
-      });
+        const std::int32_t s = S[en.cell];
+        if (s == 0) {
+          const std::size_t g = g0 + j;
+          S[en.cell] = static_cast<std::int32_t>(g + 1);
+          mine.push_back(en.cell);
+          en.slot = static_cast<std::uint32_t>(g);
+          double *q = P + 8 * g;
+          q[0] = 0.0 + en.w;    // the same additions as onto a cleared cell
+          for (int d = 0; d < 3; ++d) q[1 + d] = 0.0 + en.w * u[d];
+        } else {
+          en.slot = static_cast<std::uint32_t>(s - 1);
+          double *q = P + 8 * (static_cast<std::size_t>(s) - 1);
+          q[0] += en.w;
+          for (int d = 0; d < 3; ++d) q[1 + d] += en.w * u[d];
+        }
+      }
     }
   }
 }
@@ -237,13 +284,13 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
   SphereStresslet st;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
-    const double *M = b.df_moments.data();
+    const double *M = b.df_pool.data() + 4;    // rho, u_f of slot s at M + 8 s
     const std::vector<Entry> &list = lists_[bi * np + k].e;
     const std::size_t m = list.size();
     for (std::size_t j = 0; j < m; ++j) {
       const Entry &en = list[j];
-      if (j + kAhead < m) __builtin_prefetch(M + 4 * list[j + kAhead].cell);
-      const double *mc = M + 4 * en.cell;
+      if (j + kAhead < m) __builtin_prefetch(M + 8 * static_cast<std::size_t>(list[j + kAhead].slot));
+      const double *mc = M + 8 * static_cast<std::size_t>(en.slot);
       const double rho = mc[0];
       const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
       const Eigen::Vector3d f = en.w * rho * (uf - (p.v + p.omega.cross(en.r)));

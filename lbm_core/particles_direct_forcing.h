@@ -16,10 +16,11 @@
 // moments and external force as the stream-collide kernel itself pulls them (gas links
 // reconstructed, solid links bounced back, gravity and node_force F/2 shift). The coupling is
 // therefore applied inside the kernel, in the same sweep that computes those moments:
-//   before_stream  lists the nodes of every particle and writes per node A = sum of w and
-//                  B = sum of w u_p(r) over the particles covering it (Block::df_coef);
+//   before_stream  lists the nodes of every particle, gives each covered cell a slot
+//                  (Block::df_slot, df_pool) and writes there A = sum of w and B = sum of
+//                  w u_p(r) over the particles covering it;
 //   the kernel     computes u_f, adds the reaction -rho (A u_f - B) through the Guo term and
-//                  stores rho and u_f (Block::df_moments);
+//                  stores rho and u_f in the slot;
 //   after_stream   sums each particle's w rho (u_f - u_p) and torques from those moments.
 // The collision then sees (u_f + u_p)/2 at a node of one particle, and the node's post-collision
 // momentum is rho u_p (dead-beat for every mode). Using instead the previous step's velocity
@@ -28,7 +29,9 @@
 // PDFs once (a separate gather pass re-read 19 PDF rows per node from memory: 40 % of the
 // coupled benchmark) and needs no copy of the kernel's link rules here.
 //
-// Threads (OpenMP): nodes are listed in parallel over particles; A and B are written in
+// Storage: only the forced nodes hold data (a 4-byte slot index per cell, 64 bytes per slot, 40
+// bytes per listed node), not 64 bytes for every cell of the lattice.
+// Threads (OpenMP): nodes are listed in parallel over particles; slots, A and B are written in
 // parallel over disjoint slabs of cells, each cell's contributions added in particle order
 // (overlapping particles included); loads are summed per particle by one thread in a fixed
 // order (block, image, z, y, x). Results are bitwise independent of the thread count.
@@ -57,6 +60,7 @@
 #include "particles_types.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace lbfs {
@@ -97,8 +101,8 @@ struct DirectForcingStats {
 
 class DirectForcing : public Coupling {
  public:
-  // Enables Block::df_coef / df_moments on the fluid. One DirectForcing per fluid: it owns
-  // df_coef (each call clears the nodes of its previous call).
+  // Enables Block::df_slot / df_pool on the fluid. One DirectForcing per fluid: it owns them
+  // (each call clears the slots of its previous call).
   explicit DirectForcing(Fluid &fluid, DirectForcingOptions options = {});
 
   void set_particles(const SphereState *p, std::size_t n);    // copied
@@ -111,8 +115,8 @@ class DirectForcing : public Coupling {
   void after_stream(Fluid &fluid) override;
   bool has_after_stream() const override { return true; }
   const char *name() const override { return "direct forcing"; }
-  const char *reads() const override { return "particles, flags, fill (before); df_moments (after)"; }
-  const char *writes() const override { return "df_coef (before); loads, interior loads, immersion (after)"; }
+  const char *reads() const override { return "particles, flags, fill (before); df_pool moments (after)"; }
+  const char *writes() const override { return "df_slot, df_pool (before); loads, interior loads, immersion (after)"; }
 
   // Loads of the last step; throws if before_stream ran without its after_stream.
   const std::vector<SphereLoad> &loads() const;
@@ -126,9 +130,10 @@ class DirectForcing : public Coupling {
 
  private:
   struct Entry {
-    std::size_t cell;
-    double w;             // node weight (1 in liquid, the fill level in interface cells)
-    Eigen::Vector3d r;    // node position relative to the particle centre
+    std::uint32_t cell;
+    std::uint32_t slot;    // the pool slot holding this node's moments (scatter_block)
+    double w;              // node weight (the fill level in interface cells, 1 in liquid; > 0)
+    Eigen::Vector3d r;     // node position relative to the particle centre
   };
   // The nodes of one particle on one block, in visiting order (image, z, y, x), and the range
   // of their cell indices (for the slab-parallel scatter).
@@ -147,10 +152,15 @@ class DirectForcing : public Coupling {
   std::vector<SphereState> prev_;    // empty: no interior loads
   std::vector<SphereImmersion> immersion_;
   std::vector<unsigned char> outside_;
-  // lists_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's
-  // (old_n_ particles), whose node forces this call removes. Capacities are kept between calls.
-  std::vector<NodeList> lists_, old_;
-  std::size_t old_n_ = 0, last_n_ = 0, nblocks_ = 0;
+  // lists_[bi * n + k]: this call's nodes of particle k on block bi (capacities kept between
+  // calls); first_[bi * n + k]: the pool slot of its first node (node j has its own slot
+  // first + j, used when it is the first particle covering the cell).
+  std::vector<NodeList> lists_;
+  std::vector<std::size_t> first_;
+  // claims_[bi][t]: the cells whose df_slot thread t of the scatter set on block bi (cleared by
+  // the next call).
+  std::vector<std::vector<std::vector<std::uint32_t>>> claims_;
+  std::size_t nblocks_ = 0;
   bool pending_ = false;    // before_stream done, after_stream not yet
   DirectForcingStats stats_;
 };

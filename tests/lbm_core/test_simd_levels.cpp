@@ -29,12 +29,11 @@ Fields fields_of(Fluid &fluid)
     out.emplace_back(b.pdf(), b.pdf() + n);
     out.emplace_back(b.pdf_next(), b.pdf_next() + n);
     for (const std::vector<double> *v : {&b.fill, &b.mass, &b.macro}) out.push_back(*v);
-    // df_moments are defined where A != 0 only (a vector holding a forced cell writes all
-    // its lanes, so elsewhere they depend on the vector width)
-    std::vector<double> dfm(b.df_moments.size(), 0.0);
-    for (std::size_t c = 0; c < b.ncells() && !b.df_coef.empty(); ++c)
-      if (b.df_coef[c] != 0.0)
-        for (int k = 0; k < 4; ++k) dfm[4 * c + k] = b.df_moments[4 * c + k];
+    // the moments of the forced cells (their df_pool slots)
+    std::vector<double> dfm(4 * b.ncells(), 0.0);
+    for (std::size_t c = 0; c < b.ncells(); ++c)
+      if (const double *q = b.df_node(c))
+        for (int k = 0; k < 4; ++k) dfm[4 * c + k] = q[4 + k];
     out.push_back(dfm);
     std::vector<double> fl(b.flags.begin(), b.flags.end());
     out.push_back(fl);
@@ -64,10 +63,9 @@ Fields tank_run()
     for (std::size_t c = 0; c < n; ++c) {
       b.node_force[c] = 1e-5 * static_cast<double>(c % 7);
       b.node_force[2 * n + c] = -2e-6 * static_cast<double>(c % 5);
-      if (c % 11 == 3) {
-        b.df_coef[c] = 0.25 + 0.05 * static_cast<double>(c % 3);
-        b.df_coef[n + 3 * c] = 1e-3;
-        b.df_coef[n + 3 * c + 2] = -2e-3;
+      if (c % 11 == 3) {    // a slot of its own: A, B
+        b.df_slot[c] = static_cast<std::int32_t>(b.df_pool.size() / 8 + 1);
+        b.df_pool.insert(b.df_pool.end(), {0.25 + 0.05 * static_cast<double>(c % 3), 1e-3, 0.0, -2e-3, 0, 0, 0, 0});
       }
     }
   }

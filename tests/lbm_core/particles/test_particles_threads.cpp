@@ -14,7 +14,7 @@ namespace {
 
 struct RunResult {
   std::vector<SphereLoad> df, bb;
-  std::vector<double> node_force;    // df_coef, then the interior PDFs
+  std::vector<double> node_force;    // the forced cells' df_pool slots, then the interior PDFs
   DirectForcingStats stats;
 };
 
@@ -64,7 +64,10 @@ RunResult run_with_threads(int threads)
   RunResult r{df.loads(), bb.loads(), {}, df.stats()};
   // The fluid state the forcing produced: direct-forcing coefficients and every interior PDF.
   for (const Block &b : fluid->blocks()) {
-    r.node_force.insert(r.node_force.end(), b.df_coef.begin(), b.df_coef.end());
+    for (std::size_t c = 0; c < b.ncells(); ++c) {    // A, B and the moments of every forced cell
+      const double *q = b.df_node(c);
+      for (int k = 0; k < 8; ++k) r.node_force.push_back(q ? q[k] : 0.0);
+    }
     const Int3 e = b.extent();
     for (int z = 0; z < e.z; ++z)
       for (int y = 0; y < e.y; ++y)

@@ -230,12 +230,13 @@ TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
     for (int y = 0; y < e.y; ++y)
       for (int x = 0; x < e.x; ++x) {
         const std::size_t c = b.index(x, y, z);
-        if (b.df_coef[c] == 0.0) continue;
+        const double *q = b.df_node(c);
+        if (!q) continue;
         ++nodes;
         on_plate += z == 4;
         const double r[3] = {x - sp.x[0], y - sp.x[1], z - sp.x[2]};
         const double up[3] = {sp.v[0] - sp.omega[2] * r[1], sp.v[1] + sp.omega[2] * r[0], sp.v[2]};
-        const double rho = b.df_moments[4 * c];
+        const double rho = q[4];
         double j[3] = {0, 0, 0};
         for (int i = 0; i < d3q19::kQ; ++i) {
           j[0] += d3q19::kCx[i] * b.f(i, c);
