@@ -12,9 +12,21 @@
 
 namespace lbfs {
 
-// Node lists run along rows of a sphere, a new row every ~10 entries, each somewhere else in
-// memory: fetch the data of the entry this far ahead (the loops are latency bound otherwise).
-constexpr std::size_t kAhead = 16;
+namespace {
+
+// Whether the node at local x of a row (ry2 = ry^2, rz2 = rz^2) lies inside the sphere: the
+// voxelisation's test, rx^2 + ry^2 + rz^2 < a^2 with rx = x + ox - c, evaluated in the same order.
+struct RowTest {
+  double ry2, rz2, r2, c;    // c: the image centre's x
+  int ox;                    // the block's x offset
+  bool operator()(int x) const
+  {
+    const double rx = x + ox - c;
+    return rx * rx + ry2 + rz2 < r2;
+  }
+};
+
+}    // namespace
 
 DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(options)
 {
@@ -24,7 +36,7 @@ DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(
     if (b.ncells() > 0xFFFFFFFFu)
       throw Error("lbfs::DirectForcing: a block of " + std::to_string(b.ncells()) +
                   " cells (ghosts included); at most 2^32 - 1 are supported (split the lattice over more blocks)");
-  claims_.resize(nblocks_);
+  shared_.resize(nblocks_);
 }
 
 void DirectForcing::set_particles(const SphereState *p, std::size_t n)
@@ -89,35 +101,26 @@ void DirectForcing::before_stream(Fluid &fluid)
   std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   stats_ = DirectForcingStats{};
-  lists_.resize(nblocks_ * np);
-
-  long long nl = 0, ni = 0, ns = 0;
+  std::fill(outside_.begin(), outside_.end(), 0);
+  nodes_.swap(old_);    // last call's nodes: their slots are cleared below
+  nodes_.resize(nblocks_ * np);
   const long long npl = static_cast<long long>(np);
-#pragma omp parallel for schedule(dynamic, 8) reduction(+ : nl, ni, ns)
-  for (long long k = 0; k < npl; ++k) {
-    DirectForcingStats st;
-    list_particle(fluid, static_cast<std::size_t>(k), st);
-    nl += st.nodes_liquid;
-    ni += st.nodes_interface;
-    ns += st.nodes_skipped;
-  }
-  stats_.nodes_liquid = nl;
-  stats_.nodes_interface = ni;
-  stats_.nodes_skipped = ns;
-  // Every node gets a slot of its own (the pool is sized by nodes, not by distinct cells: a few
-  // slots of overlapping particles stay unused), in particle order per block.
-  first_.resize(nblocks_ * np);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long long k = 0; k < npl; ++k) span_particle(fluid, static_cast<std::size_t>(k));
+  // Node j of particle k owns slot first(k) + j (slots in particle order per block; slots of
+  // nodes in gas or solid cells, or of later particles on a shared cell, stay unused).
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     std::size_t total = 0;
     for (std::size_t k = 0; k < np; ++k) {
-      first_[bi * np + k] = total;
-      total += lists_[bi * np + k].e.size();
+      ParticleNodes &pn = nodes_[bi * np + k];
+      for (ImageBox &bx : pn.boxes) bx.first += total;
+      total += pn.nodes;
     }
     if (total >= 0x7FFFFFFFu)
       throw Error("lbfs::DirectForcing: " + std::to_string(total) +
                   " particle nodes on one block; at most 2^31 - 2 are supported (split the lattice over more blocks)");
     blocks[bi].df_pool.resize(8 * total);
-    scatter_block(blocks[bi], bi);
+    fill_block(blocks[bi], bi);
   }
   for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
   pending_ = true;
@@ -126,150 +129,202 @@ void DirectForcing::before_stream(Fluid &fluid)
 void DirectForcing::after_stream(Fluid &fluid)
 {
   const long long npl = static_cast<long long>(parts_.size());
-#pragma omp parallel for schedule(dynamic, 8)
+#pragma omp parallel for schedule(dynamic, 16)
   for (long long k = 0; k < npl; ++k) sum_loads(fluid, static_cast<std::size_t>(k));
   pending_ = false;
 }
 
-// Nodes of particle k on every block (this call's lists_) and its outside flag. Only touches
-// data of particle k, so particles run in parallel. Reads flags and fill, after the moving
-// solids were re-voxelised: the types the kernel will see.
-void DirectForcing::list_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st)
+// The nodes of particle k on every block as row spans (geometry only: no field is read). Each row
+// of a sphere is an interval of x: rx grows with x and rounding is monotone, so |r|^2 falls, then
+// rises along the row; the span is found from the analytic chord and corrected by the exact test.
+void DirectForcing::span_particle(const Fluid &fluid, std::size_t k)
 {
-  std::vector<Block> &blocks = fluid.blocks();
+  const std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
   const double r2 = p.radius * p.radius;
-  unsigned char outside = 0;
-  SphereImmersion im;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const Int3 e = b.extent(), o = b.offset();
-    NodeList &list = lists_[bi * np + k];
-    list.e.clear();
-    list.cmin = static_cast<std::size_t>(-1);
-    list.cmax = 0;
+    ParticleNodes &pn = nodes_[bi * np + k];
+    pn.boxes.clear();
+    pn.spans.clear();
+    pn.nodes = 0;
+    pn.cmin = static_cast<std::size_t>(-1);
+    pn.cmax = 0;
     particles::for_each_image_box(b.domain(), o, e, 0, p.x, p.radius, [&](const double cen[3], const int lo[3], const int hi[3]) {
+      ImageBox bx{{cen[0], cen[1], cen[2]}, {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, pn.nodes, pn.spans.size()};
+      const double c = cen[0] - o.x;
+      const int xf = std::clamp(static_cast<int>(std::floor(c)), lo[0], hi[0]);
+      const int xc = std::clamp(static_cast<int>(std::ceil(c)), lo[0], hi[0]);
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y) {
-          // Rows are far apart in memory: ask for the flags (and fill) of the row two ahead.
-          {
-            const int y2 = y + 2 <= hi[1] ? y + 2 : lo[1] + (y + 2 - hi[1] - 1);
-            const int z2 = y + 2 <= hi[1] ? z : z + 1;
-            if (z2 <= hi[2]) {
-              const std::size_t c2 = b.index(lo[0], y2, z2);
-              __builtin_prefetch(b.flags.data() + c2);
-              __builtin_prefetch(b.flags.data() + c2 + (hi[0] - lo[0]));
-            }
-          }
           const double ry = y + o.y - cen[1], rz = z + o.z - cen[2];
-          for (int x = lo[0]; x <= hi[0]; ++x) {
-            const double rx = x + o.x - cen[0];
-            if (!(rx * rx + ry * ry + rz * rz < r2)) continue;    // same expression as the voxelisation
-            const std::size_t c = b.index(x, y, z);
-            const std::uint8_t t = b.type(c);
-            im.nodes += 1.0;
-            im.r[0] += rx;
-            im.r[1] += ry;
-            im.r[2] += rz;
-            double w = 1.0;
-            if (t == kLiquid) {
-              ++st.nodes_liquid;
-            } else if (t == kInterface) {
-              w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
-              ++st.nodes_interface;
-              outside = 1;
-            } else {
-              ++st.nodes_skipped;
-              outside = 1;
-              continue;
-            }
-            im.weight += w;
-            im.weighted_r[0] += w * rx;
-            im.weighted_r[1] += w * ry;
-            im.weighted_r[2] += w * rz;
-            // A node of weight 0 (an interface cell with fill <= 0) adds exactly +-0 to every
-            // sum (A, B and the loads, none of which can be -0): it gets no slot.
-            if (!(w > 0.0)) continue;
-            list.e.push_back(Entry{static_cast<std::uint32_t>(c), 0, w, {rx, ry, rz}});
-            list.cmin = std::min(list.cmin, c);
-            list.cmax = std::max(list.cmax, c);
+          const RowTest in{ry * ry, rz * rz, r2, cen[0], o.x};
+          // the nearest x to the centre is inside if any is
+          const int xm = in(xf) ? xf : in(xc) ? xc : lo[0] - 1;
+          int xa = 0, xb = -1;
+          if (xm >= lo[0]) {
+            const double h = std::sqrt(std::max(0.0, r2 - ry * ry - rz * rz));
+            xa = std::clamp(static_cast<int>(std::ceil(c - h)), lo[0], xm);
+            while (xa > lo[0] && in(xa - 1)) --xa;
+            while (!in(xa)) ++xa;
+            xb = std::clamp(static_cast<int>(std::floor(c + h)), xm, hi[0]);
+            while (xb < hi[0] && in(xb + 1)) ++xb;
+            while (!in(xb)) --xb;
+            pn.nodes += static_cast<std::size_t>(xb - xa + 1);
+            pn.cmin = std::min(pn.cmin, b.index(xa, y, z));
+            pn.cmax = std::max(pn.cmax, b.index(xb, y, z));
           }
+          pn.spans.push_back(xa);
+          pn.spans.push_back(xb);
         }
+      pn.boxes.push_back(bx);
     });
   }
-  outside_[k] = outside;
-  immersion_[k] = im;
 }
 
-// Slots of block bi: clear last call's, then give each node of this call its pool slot. The
-// first particle (in index order) covering a cell claims it with its own slot, A = w, B = w u_p;
-// later particles add their w and w u_p to that slot. Threads own disjoint ranges of cell indices
-// and walk all particles in index order, so every cell receives its contributions in particle
-// order whatever the number of threads; no atomics.
-void DirectForcing::scatter_block(Block &b, std::size_t bi)
+// Slots of block bi: clear last call's, then fill this call's. The first particle (in index
+// order) covering a cell claims it with its node's own slot (A = w, B = w u_p); later particles
+// add their w and w u_p to that slot and are listed as shared nodes. Threads own disjoint ranges
+// of cell indices and walk all particles in index order, so every cell receives its
+// contributions in particle order whatever the number of threads; no atomics. Reads flags and
+// fill after the moving solids were re-voxelised: the types the kernel will see.
+void DirectForcing::fill_block(Block &b, std::size_t bi)
 {
   const std::size_t n = b.ncells();
+  const Int3 o = b.offset();
   std::int32_t *S = b.df_slot.data();
   double *P = b.df_pool.data();
   const std::size_t np = parts_.size();
-  std::vector<std::vector<std::uint32_t>> &claims = claims_[bi];
+  const std::size_t nold = old_.size() / std::max<std::size_t>(nblocks_, 1);
   const bool par = n > kOmpMinCells;
-  if (claims.size() < static_cast<std::size_t>(par ? omp_get_max_threads() : 1))
-    claims.resize(static_cast<std::size_t>(par ? omp_get_max_threads() : 1));
-  const long long nclaims = static_cast<long long>(claims.size());
-#pragma omp parallel if (par)
+  const std::size_t maxt = static_cast<std::size_t>(par ? omp_get_max_threads() : 1);
+  if (shared_thread_.size() < maxt) shared_thread_.resize(maxt);
+  if (outside_thread_.size() < maxt) outside_thread_.resize(maxt);
+  long long nl = 0, ni = 0, ns = 0;
+#pragma omp parallel if (par) reduction(+ : nl, ni, ns)
   {
-#pragma omp for schedule(static)
-    for (long long t = 0; t < nclaims; ++t) {
-      std::vector<std::uint32_t> &cl = claims[static_cast<std::size_t>(t)];
-      const std::size_t m = cl.size();
-      for (std::size_t j = 0; j < m; ++j) {
-        if (j + kAhead < m) __builtin_prefetch(S + cl[j + kAhead], 1);
-        S[cl[j]] = 0;
-      }
-      cl.clear();
-    }    // implicit barrier: all of last call's slots are cleared
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t clo = n / nt * t + std::min(t, n % nt);
     const std::size_t chi = clo + n / nt + (t < n % nt ? 1 : 0);
-    std::vector<std::uint32_t> &mine = claims[t];
-    for (std::size_t k = 0; k < np; ++k) {
-      NodeList &l = lists_[bi * np + k];
-      if (l.e.empty() || l.cmax < clo || l.cmin >= chi) continue;
-      const SphereState &p = parts_[k];
-      const std::size_t g0 = first_[bi * np + k];
-      const bool whole = l.cmin >= clo && l.cmax < chi;
-      const std::size_t m = l.e.size();
-      for (std::size_t j = 0; j < m; ++j) {
-        Entry &en = l.e[j];
-        if (j + kAhead < m) __builtin_prefetch(S + l.e[j + kAhead].cell, 1);
-        if (!whole && (en.cell < clo || en.cell >= chi)) continue;
-        const Eigen::Vector3d u = p.v + p.omega.cross(en.r);    // u_p at the node
-        const std::int32_t s = S[en.cell];
-        if (s == 0) {
-          const std::size_t g = g0 + j;
-          S[en.cell] = static_cast<std::int32_t>(g + 1);
-          mine.push_back(en.cell);
-          en.slot = static_cast<std::uint32_t>(g);
-          double *q = P + 8 * g;
-          q[0] = 0.0 + en.w;    // the same additions as onto a cleared cell
-          for (int d = 0; d < 3; ++d) q[1 + d] = 0.0 + en.w * u[d];
-        } else {
-          en.slot = static_cast<std::uint32_t>(s - 1);
-          double *q = P + 8 * (static_cast<std::size_t>(s) - 1);
-          q[0] += en.w;
-          for (int d = 0; d < 3; ++d) q[1 + d] += en.w * u[d];
-        }
+    auto mine = [&](const ParticleNodes &pn) { return pn.nodes != 0 && pn.cmax >= clo && pn.cmin < chi; };
+    // Calls fn(box, y, z, c0, xa, xb, j0) for each non-empty row span: cells c0 .. c0 + xb - xa,
+    // the first being node j0 (slot box.first + j0 - ...) of the particle.
+    auto rows = [&](const ParticleNodes &pn, auto &&fn) {
+      for (const ImageBox &bx : pn.boxes) {
+        const int *sp = pn.spans.data() + bx.rows;
+        std::size_t g = bx.first;
+        for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
+          for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
+            const int xa = sp[0], xb = sp[1];
+            if (xb < xa) continue;
+            fn(bx, y, z, b.index(xa, y, z), xa, xb, g, sp);
+            g += static_cast<std::size_t>(xb - xa + 1);
+          }
       }
+    };
+    for (std::size_t k = 0; k < nold; ++k) {
+      const ParticleNodes &pn = old_[bi * nold + k];
+      if (!mine(pn)) continue;
+      rows(pn, [&](const ImageBox &, int, int, std::size_t c0, int xa, int xb, std::size_t, const int *) {
+        const std::size_t lo = std::max(c0, clo), hi = std::min(c0 + static_cast<std::size_t>(xb - xa) + 1, chi);
+        for (std::size_t c = lo; c < hi; ++c) S[c] = 0;
+      });
+    }
+#pragma omp barrier
+    std::vector<Shared> &sh = shared_thread_[t];
+    sh.clear();
+    std::vector<unsigned char> &out = outside_thread_[t];
+    out.assign(np, 0);
+    for (std::size_t k = 0; k < np; ++k) {
+      const ParticleNodes &pn = nodes_[bi * np + k];
+      if (!mine(pn)) continue;
+      const SphereState &p = parts_[k];
+      unsigned char outside = 0;
+      rows(pn, [&](const ImageBox &bx, int y, int z, std::size_t c0, int xa, int xb, std::size_t g0, const int *sp) {
+        if (c0 + static_cast<std::size_t>(xb - xa) < clo || c0 >= chi) return;
+        // Rows are far apart in memory: ask for the flags and slots of the box's next row.
+        {
+          const bool wrap = y == bx.hi[1];
+          const int yn = wrap ? bx.lo[1] : y + 1, zn = wrap ? z + 1 : z;
+          if (zn <= bx.hi[2] && sp[2] <= sp[3]) {
+            const std::size_t cn = b.index(sp[2], yn, zn);
+            __builtin_prefetch(b.flags.data() + cn);
+            __builtin_prefetch(S + cn, 1);
+          }
+        }
+        const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
+        for (int x = xa; x <= xb; ++x) {
+          const std::size_t c = c0 + static_cast<std::size_t>(x - xa);
+          if (c < clo || c >= chi) continue;
+          double *q = P + 8 * (g0 + static_cast<std::size_t>(x - xa));
+          const std::uint8_t ty = b.type(c);
+          double w = 1.0;
+          if (ty == kLiquid) {
+            ++nl;
+          } else if (ty == kInterface) {
+            w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+            ++ni;
+            outside = 1;
+          } else {
+            ++ns;
+            outside = 1;
+            q[0] = 0.0;    // no fluid to push: no weight, no slot
+            continue;
+          }
+          // A node of weight 0 (an interface cell with fill <= 0) adds exactly +-0 to every sum
+          // (A, B, the loads and the immersion, none of which can be -0): no slot either.
+          if (!(w > 0.0)) {
+            q[0] = 0.0;
+            continue;
+          }
+          const double rx = x + o.x - bx.cen[0];
+          const Eigen::Vector3d u = p.v + p.omega.cross(Eigen::Vector3d(rx, ry, rz));    // u_p at the node
+          const std::int32_t s = S[c];
+          if (s == 0) {
+            const std::size_t g = g0 + static_cast<std::size_t>(x - xa);
+            S[c] = static_cast<std::int32_t>(g + 1);
+            q[0] = 0.0 + w;    // the same additions as onto a cleared cell
+            for (int d = 0; d < 3; ++d) q[1 + d] = 0.0 + w * u[d];
+            q[4] = w;      // this node's own weight and "not shared" until the kernel
+            q[5] = 0.0;    // overwrites them with the moments
+          } else {
+            const std::size_t ps = static_cast<std::size_t>(s) - 1;
+            double *qp = P + 8 * ps;
+            if (qp[5] == 0.0) {    // the claiming node becomes a shared node too
+              qp[5] = 1.0;
+              sh.push_back(Shared{ps, qp[4], ps});
+            }
+            sh.push_back(Shared{g0 + static_cast<std::size_t>(x - xa), w, ps});
+            qp[0] += w;
+            for (int d = 0; d < 3; ++d) qp[1 + d] += w * u[d];
+          }
+        }
+      });
+      out[k] = outside;
     }
   }
+  stats_.nodes_liquid += nl;
+  stats_.nodes_interface += ni;
+  stats_.nodes_skipped += ns;
+  std::vector<Shared> &shb = shared_[bi];
+  shb.clear();
+  for (std::size_t t = 0; t < maxt; ++t) {
+    shb.insert(shb.end(), shared_thread_[t].begin(), shared_thread_[t].end());
+    shared_thread_[t].clear();
+    if (!outside_thread_[t].empty())
+      for (std::size_t k = 0; k < np; ++k) outside_[k] |= outside_thread_[t][k];
+    outside_thread_[t].clear();
+  }
+  std::sort(shb.begin(), shb.end(), [](const Shared &x, const Shared &y) { return x.node < y.node; });
 }
 
-// Force and torque on particle k from the moments the kernel stored at its nodes: each node
-// gives w rho (u_f - u_p), summed in the listing order.
-void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
+// Force and torque on particle k from the moments the kernel stored in the slots of its nodes:
+// each node gives w rho (u_f - u_p), summed in visiting order (block, image, z, y, x); the
+// immersion sums in the same order.
+void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
 {
   const std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
@@ -282,32 +337,64 @@ void DirectForcing::sum_loads(Fluid &fluid, std::size_t k)
   }
   SphereLoad load, inner;
   SphereStresslet st;
+  SphereImmersion im;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
-    const double *M = b.df_pool.data() + 4;    // rho, u_f of slot s at M + 8 s
-    const std::vector<Entry> &list = lists_[bi * np + k].e;
-    const std::size_t m = list.size();
-    for (std::size_t j = 0; j < m; ++j) {
-      const Entry &en = list[j];
-      if (j + kAhead < m) __builtin_prefetch(M + 8 * static_cast<std::size_t>(list[j + kAhead].slot));
-      const double *mc = M + 8 * static_cast<std::size_t>(en.slot);
-      const double rho = mc[0];
-      const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
-      const Eigen::Vector3d f = en.w * rho * (uf - (p.v + p.omega.cross(en.r)));
-      load.force += f;
-      load.torque += en.r.cross(f);
-      st.s -= en.r * f.transpose();
-      if (interior) {
-        // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
-        const Eigen::Vector3d fi = en.w * rho * (dv + dw.cross(en.r));
-        inner.force += fi;
-        inner.torque += en.r.cross(fi);
-      }
+    const Int3 o = b.offset();
+    const double *P = b.df_pool.data();
+    const ParticleNodes &pn = nodes_[bi * np + k];
+    if (pn.nodes == 0) continue;
+    const std::vector<Shared> &shb = shared_[bi];
+    auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
+                               [](const Shared &x, std::size_t g) { return x.node < g; });
+    for (const ImageBox &bx : pn.boxes) {
+      const int *sp = pn.spans.data() + bx.rows;
+      std::size_t g = bx.first;
+      for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
+        for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
+          const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
+          for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
+            const double rx = x + o.x - bx.cen[0];
+            im.nodes += 1.0;
+            im.r[0] += rx;
+            im.r[1] += ry;
+            im.r[2] += rz;
+            double w;
+            std::size_t ms = g;
+            if (sh != shb.end() && sh->node == g) {
+              w = sh->w;
+              ms = sh->slot;
+              ++sh;
+            } else {
+              w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
+              if (w == 0.0) continue;
+            }
+            im.weight += w;
+            im.weighted_r[0] += w * rx;
+            im.weighted_r[1] += w * ry;
+            im.weighted_r[2] += w * rz;
+            const Eigen::Vector3d r(rx, ry, rz);
+            const double *mc = P + 8 * ms + 4;
+            const double rho = mc[0];
+            const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
+            const Eigen::Vector3d f = w * rho * (uf - (p.v + p.omega.cross(r)));
+            load.force += f;
+            load.torque += r.cross(f);
+            st.s -= r * f.transpose();
+            if (interior) {
+              // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
+              const Eigen::Vector3d fi = w * rho * (dv + dw.cross(r));
+              inner.force += fi;
+              inner.torque += r.cross(fi);
+            }
+          }
+        }
     }
   }
   loads_[k] = load;
   stresslets_[k] = st;
   interior_[k] = inner;
+  immersion_[k] = im;
 }
 
 }    // namespace lbfs

@@ -129,21 +129,31 @@ class DirectForcing : public Coupling {
   const DirectForcingStats &stats() const { return stats_; }
 
  private:
-  struct Entry {
-    std::uint32_t cell;
-    std::uint32_t slot;    // the pool slot holding this node's moments (scatter_block)
-    double w;              // node weight (the fill level in interface cells, 1 in liquid; > 0)
-    Eigen::Vector3d r;     // node position relative to the particle centre
+  // One image of a particle on one block: its centre, cell box, the pool slot of its first node
+  // and where its row spans start (ParticleNodes::spans).
+  struct ImageBox {
+    double cen[3];
+    int lo[3], hi[3];
+    std::size_t first, rows;
   };
-  // The nodes of one particle on one block, in visiting order (image, z, y, x), and the range
-  // of their cell indices (for the slab-parallel scatter).
-  struct NodeList {
-    std::vector<Entry> e;
-    std::size_t cmin = 0, cmax = 0;
+  // The nodes of one particle on one block, as row spans: nodes are those of the voxelisation
+  // (|r|^2 < a^2, of any cell type), in visiting order (image, z, y, x); node j of the particle
+  // owns pool slot first + j. cmin, cmax: the range of their cell indices.
+  struct ParticleNodes {
+    std::vector<ImageBox> boxes;
+    std::vector<int> spans;    // per row of every box (z, then y): first and last x (last < first: none)
+    std::size_t nodes = 0, cmin = 0, cmax = 0;
   };
-  void list_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st);
-  void scatter_block(Block &b, std::size_t bi);
-  void sum_loads(Fluid &fluid, std::size_t k);
+  // A node whose moments or weight are not in its own slot the plain way: a node of a cell that
+  // several particles cover (w: the node's weight, slot: the slot the kernel used for the cell).
+  struct Shared {
+    std::size_t node;
+    double w;
+    std::size_t slot;
+  };
+  void span_particle(const Fluid &fluid, std::size_t k);
+  void fill_block(Block &b, std::size_t bi);
+  void sum_loads(const Fluid &fluid, std::size_t k);
 
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
@@ -152,14 +162,12 @@ class DirectForcing : public Coupling {
   std::vector<SphereState> prev_;    // empty: no interior loads
   std::vector<SphereImmersion> immersion_;
   std::vector<unsigned char> outside_;
-  // lists_[bi * n + k]: this call's nodes of particle k on block bi (capacities kept between
-  // calls); first_[bi * n + k]: the pool slot of its first node (node j has its own slot
-  // first + j, used when it is the first particle covering the cell).
-  std::vector<NodeList> lists_;
-  std::vector<std::size_t> first_;
-  // claims_[bi][t]: the cells whose df_slot thread t of the scatter set on block bi (cleared by
-  // the next call).
-  std::vector<std::vector<std::vector<std::uint32_t>>> claims_;
+  // nodes_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's,
+  // whose slots this call clears. Capacities are kept between calls.
+  std::vector<ParticleNodes> nodes_, old_;
+  // shared_[bi]: the shared nodes of block bi, by node slot; per-thread lists while filling.
+  std::vector<std::vector<Shared>> shared_, shared_thread_;
+  std::vector<std::vector<unsigned char>> outside_thread_;
   std::size_t nblocks_ = 0;
   bool pending_ = false;    // before_stream done, after_stream not yet
   DirectForcingStats stats_;
