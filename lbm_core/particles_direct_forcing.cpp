@@ -14,6 +14,8 @@ namespace lbfs {
 
 namespace {
 
+constexpr int kRowsAhead = 3;
+
 // Whether the node at local x of a row (ry2 = ry^2, rz2 = rz^2) lies inside the sphere: the
 // voxelisation's test, rx^2 + ry^2 + rz^2 < a^2 with rx = x + ox - c, evaluated in the same order.
 struct RowTest {
@@ -78,6 +80,20 @@ SphereLoad buoyancy_load(const SphereImmersion &im, double volume, double rho0, 
   const Eigen::Vector3d arm = im.weighted_r - frac * im.r;
   b.torque = -s * arm.cross(g);
   return b;
+}
+
+std::size_t DirectForcing::bytes(const Fluid &fluid) const
+{
+  std::size_t sum = 0;
+  for (const Block &b : fluid.blocks()) sum += b.df_slot.capacity() * sizeof(std::int32_t) + b.df_pool.capacity() * sizeof(double);
+  for (const std::vector<ParticleNodes> *v : {&nodes_, &old_}) {
+    sum += v->capacity() * sizeof(ParticleNodes);
+    for (const ParticleNodes &pn : *v) sum += pn.boxes.capacity() * sizeof(ImageBox) + pn.spans.capacity() * sizeof(int);
+  }
+  for (const std::vector<std::vector<Shared>> *v : {&shared_, &shared_thread_})
+    for (const std::vector<Shared> &l : *v) sum += l.capacity() * sizeof(Shared);
+  for (const std::vector<unsigned char> &l : outside_thread_) sum += l.capacity();
+  return sum;
 }
 
 const std::vector<SphereLoad> &DirectForcing::loads() const
@@ -245,14 +261,17 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
       unsigned char outside = 0;
       rows(pn, [&](const ImageBox &bx, int y, int z, std::size_t c0, int xa, int xb, std::size_t g0, const int *sp) {
         if (c0 + static_cast<std::size_t>(xb - xa) < clo || c0 >= chi) return;
-        // Rows are far apart in memory: ask for the flags and slots of the box's next row.
+        // Rows are far apart in memory: ask for the flags and slots of the box's row kRowsAhead
+        // rows on (a row is ~10 nodes, less work than one memory latency).
         {
-          const bool wrap = y == bx.hi[1];
-          const int yn = wrap ? bx.lo[1] : y + 1, zn = wrap ? z + 1 : z;
-          if (zn <= bx.hi[2] && sp[2] <= sp[3]) {
-            const std::size_t cn = b.index(sp[2], yn, zn);
-            __builtin_prefetch(b.flags.data() + cn);
-            __builtin_prefetch(S + cn, 1);
+          const int ny = bx.hi[1] - bx.lo[1] + 1;
+          const int ra = (z - bx.lo[2]) * ny + (y - bx.lo[1]) + kRowsAhead;
+          const int za = bx.lo[2] + ra / ny;
+          const int *sa = sp + 2 * kRowsAhead;
+          if (za <= bx.hi[2] && sa[0] <= sa[1]) {
+            const std::size_t ca = b.index(sa[0], bx.lo[1] + ra % ny, za);
+            __builtin_prefetch(b.flags.data() + ca);
+            __builtin_prefetch(S + ca, 1);
           }
         }
         const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
@@ -335,62 +354,76 @@ void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
     dv = p.v - prev_[k].v;
     dw = p.omega - prev_[k].omega;
   }
+  // Calls fn(rx, ry, rz, w, mc) for every node in visiting order: w its weight and mc its slot's
+  // rho, u_f, or w = 0 and mc = nullptr where it is not forced. The sums below walk the nodes
+  // once per group (each sum still adds its terms in visiting order: the same bits): one loop
+  // with all 29 accumulators spilled them to the stack and stalled on store forwarding.
+  auto walk = [&](auto &&fn) {
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      const Block &b = blocks[bi];
+      const Int3 o = b.offset();
+      const double *P = b.df_pool.data();
+      const ParticleNodes &pn = nodes_[bi * np + k];
+      if (pn.nodes == 0) continue;
+      const std::vector<Shared> &shb = shared_[bi];
+      auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
+                                 [](const Shared &x, std::size_t g) { return x.node < g; });
+      for (const ImageBox &bx : pn.boxes) {
+        const int *sp = pn.spans.data() + bx.rows;
+        std::size_t g = bx.first;
+        for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
+          for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
+            const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
+            for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
+              const double rx = x + o.x - bx.cen[0];
+              double w;
+              std::size_t ms = g;
+              if (sh != shb.end() && sh->node == g) {
+                w = sh->w;
+                ms = sh->slot;
+                ++sh;
+              } else {
+                w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
+              }
+              fn(rx, ry, rz, w, w == 0.0 ? nullptr : P + 8 * ms + 4);
+            }
+          }
+      }
+    }
+  };
   SphereLoad load, inner;
   SphereStresslet st;
   SphereImmersion im;
-  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-    const Block &b = blocks[bi];
-    const Int3 o = b.offset();
-    const double *P = b.df_pool.data();
-    const ParticleNodes &pn = nodes_[bi * np + k];
-    if (pn.nodes == 0) continue;
-    const std::vector<Shared> &shb = shared_[bi];
-    auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
-                               [](const Shared &x, std::size_t g) { return x.node < g; });
-    for (const ImageBox &bx : pn.boxes) {
-      const int *sp = pn.spans.data() + bx.rows;
-      std::size_t g = bx.first;
-      for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
-        for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
-          const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
-          for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
-            const double rx = x + o.x - bx.cen[0];
-            im.nodes += 1.0;
-            im.r[0] += rx;
-            im.r[1] += ry;
-            im.r[2] += rz;
-            double w;
-            std::size_t ms = g;
-            if (sh != shb.end() && sh->node == g) {
-              w = sh->w;
-              ms = sh->slot;
-              ++sh;
-            } else {
-              w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
-              if (w == 0.0) continue;
-            }
-            im.weight += w;
-            im.weighted_r[0] += w * rx;
-            im.weighted_r[1] += w * ry;
-            im.weighted_r[2] += w * rz;
-            const Eigen::Vector3d r(rx, ry, rz);
-            const double *mc = P + 8 * ms + 4;
-            const double rho = mc[0];
-            const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
-            const Eigen::Vector3d f = w * rho * (uf - (p.v + p.omega.cross(r)));
-            load.force += f;
-            load.torque += r.cross(f);
-            st.s -= r * f.transpose();
-            if (interior) {
-              // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
-              const Eigen::Vector3d fi = w * rho * (dv + dw.cross(r));
-              inner.force += fi;
-              inner.torque += r.cross(fi);
-            }
-          }
-        }
-    }
-  }
+  walk([&](double rx, double ry, double rz, double w, const double *mc) {
+    if (!mc) return;
+    const Eigen::Vector3d r(rx, ry, rz);
+    const double rho = mc[0];
+    const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
+    const Eigen::Vector3d f = w * rho * (uf - (p.v + p.omega.cross(r)));
+    load.force += f;
+    load.torque += r.cross(f);
+    st.s -= r * f.transpose();
+  });
+  if (interior)
+    walk([&](double rx, double ry, double rz, double w, const double *mc) {
+      if (!mc) return;
+      // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
+      const Eigen::Vector3d r(rx, ry, rz);
+      const Eigen::Vector3d fi = w * mc[0] * (dv + dw.cross(r));
+      inner.force += fi;
+      inner.torque += r.cross(fi);
+    });
+  walk([&](double rx, double ry, double rz, double w, const double *mc) {
+    im.nodes += 1.0;
+    im.r[0] += rx;
+    im.r[1] += ry;
+    im.r[2] += rz;
+    if (!mc) return;    // not forced: no weight (gas, solid) or weight 0
+    im.weight += w;
+    im.weighted_r[0] += w * rx;
+    im.weighted_r[1] += w * ry;
+    im.weighted_r[2] += w * rz;
+  });
   loads_[k] = load;
   stresslets_[k] = st;
   interior_[k] = inner;

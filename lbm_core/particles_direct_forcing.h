@@ -16,7 +16,7 @@
 // moments and external force as the stream-collide kernel itself pulls them (gas links
 // reconstructed, solid links bounced back, gravity and node_force F/2 shift). The coupling is
 // therefore applied inside the kernel, in the same sweep that computes those moments:
-//   before_stream  lists the nodes of every particle, gives each covered cell a slot
+//   before_stream  finds the nodes of every particle, gives each covered cell a slot
 //                  (Block::df_slot, df_pool) and writes there A = sum of w and B = sum of
 //                  w u_p(r) over the particles covering it;
 //   the kernel     computes u_f, adds the reaction -rho (A u_f - B) through the Guo term and
@@ -29,9 +29,9 @@
 // PDFs once (a separate gather pass re-read 19 PDF rows per node from memory: 40 % of the
 // coupled benchmark) and needs no copy of the kernel's link rules here.
 //
-// Storage: only the forced nodes hold data (a 4-byte slot index per cell, 64 bytes per slot, 40
-// bytes per listed node), not 64 bytes for every cell of the lattice.
-// Threads (OpenMP): nodes are listed in parallel over particles; slots, A and B are written in
+// Storage: only the forced nodes hold data (a 4-byte slot index per cell, a 64-byte slot per
+// node, each particle's nodes as row spans of 8 bytes per row), not 64 bytes for every cell.
+// Threads (OpenMP): row spans are found in parallel over particles; slots, A and B are written in
 // parallel over disjoint slabs of cells, each cell's contributions added in particle order
 // (overlapping particles included); loads are summed per particle by one thread in a fixed
 // order (block, image, z, y, x). Results are bitwise independent of the thread count.
@@ -127,6 +127,9 @@ class DirectForcing : public Coupling {
   const std::vector<SphereImmersion> &immersion() const { return immersion_; }
   const std::vector<unsigned char> &outside_liquid() const { return outside_; }
   const DirectForcingStats &stats() const { return stats_; }
+  // Bytes the direct forcing holds (capacities): Block::df_slot and df_pool of fluid's blocks,
+  // and its own per-particle spans and shared-node lists.
+  std::size_t bytes(const Fluid &fluid) const;
 
  private:
   // One image of a particle on one block: its centre, cell box, the pool slot of its first node

@@ -203,6 +203,10 @@ void run(const Config &cfg, int threads)
               ds.nodes_liquid, ds.nodes_interface, ds.nodes_skipped, ds.particles_outside_liquid,
               impactor.stats().links, impactor.stats().covered, impactor.stats().uncovered,
               st.stats().n_interface, std::abs(st.stats().mass / st.initial_mass() - 1.0));
+  const double nodes = static_cast<double>(ds.nodes_liquid + ds.nodes_interface + ds.nodes_skipped);
+  std::printf("      direct-forcing storage %.1f MB = %.1f B per lattice cell, %.1f B per node (slots, pool, spans)\n",
+              suspension.bytes(*fluid) / 1e6, suspension.bytes(*fluid) / static_cast<double>(cfg.tank.volume()),
+              suspension.bytes(*fluid) / std::max(nodes, 1.0));
   double fz = 0.0;
   for (const SphereLoad &l : suspension.loads()) fz += l.force[2];
   // Weighted sum of every particle's force and torque, to full precision: equal checksums

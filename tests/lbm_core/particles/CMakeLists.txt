@@ -15,7 +15,7 @@ function(lbfs_particle_gtest exe label)
   endif()
 endfunction()
 add_executable(lbm_core_particles_tests test_particles_unit.cpp test_particles_flow.cpp
-                                       test_particles_threads.cpp)
+                                       test_particles_threads.cpp test_particles_storage.cpp)
 target_include_directories(lbm_core_particles_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(lbm_core_particles_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 # One OpenMP thread: on the shared 2-core CI/dev machine spinning OpenMP barriers made these
