@@ -34,6 +34,8 @@ DirectForcing::DirectForcing(Fluid &fluid, DirectForcingOptions options) : opt_(
 {
   fluid.enable_direct_forcing();
   nblocks_ = fluid.blocks().size();
+  // Slots left by an earlier DirectForcing on this fluid point into a pool this one resizes.
+  for (Block &b : fluid.blocks()) std::fill(b.df_slot.begin(), b.df_slot.end(), 0);
   for (const Block &b : fluid.blocks())
     if (b.ncells() > 0xFFFFFFFFu)
       throw Error("lbfs::DirectForcing: a block of " + std::to_string(b.ncells()) +
