@@ -396,16 +396,30 @@ void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
   SphereLoad load, inner;
   SphereStresslet st;
   SphereImmersion im;
+  // f = w rho (u_f - (v + omega x r)), torque += r x f, S -= r f^T, written out in scalars (the
+  // same operations as Eigen's cross and outer products): Eigen's 2-wide packets over 3-vectors
+  // stored and reloaded overlapping halves on the stack (a store-forwarding stall per node).
+  double fs[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  const double v[3] = {p.v[0], p.v[1], p.v[2]}, om[3] = {p.omega[0], p.omega[1], p.omega[2]};
   walk([&](double rx, double ry, double rz, double w, const double *mc) {
     if (!mc) return;
-    const Eigen::Vector3d r(rx, ry, rz);
-    const double rho = mc[0];
-    const Eigen::Map<const Eigen::Vector3d> uf(mc + 1);
-    const Eigen::Vector3d f = w * rho * (uf - (p.v + p.omega.cross(r)));
-    load.force += f;
-    load.torque += r.cross(f);
-    st.s -= r * f.transpose();
+    const double r[3] = {rx, ry, rz};
+    const double wr = w * mc[0];
+    const double c[3] = {om[1] * r[2] - om[2] * r[1], om[2] * r[0] - om[0] * r[2], om[0] * r[1] - om[1] * r[0]};
+    double f[3];
+    for (int d = 0; d < 3; ++d) f[d] = wr * (mc[1 + d] - (v[d] + c[d]));
+    for (int d = 0; d < 3; ++d) fs[d] += f[d];
+    ts[0] += r[1] * f[2] - r[2] * f[1];
+    ts[1] += r[2] * f[0] - r[0] * f[2];
+    ts[2] += r[0] * f[1] - r[1] * f[0];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) ss[i][j] -= r[i] * f[j];
   });
+  for (int d = 0; d < 3; ++d) {
+    load.force[d] = fs[d];
+    load.torque[d] = ts[d];
+    for (int j = 0; j < 3; ++j) st.s(d, j) = ss[d][j];
+  }
   if (interior)
     walk([&](double rx, double ry, double rz, double w, const double *mc) {
       if (!mc) return;
