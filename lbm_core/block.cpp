@@ -67,8 +67,7 @@ void Block::enable_node_force()
 
 void Block::enable_direct_forcing()
 {
-  if (df_coef.empty()) df_coef.assign(4 * n_, 0.0);
-  if (df_moments.empty()) df_moments.assign(4 * n_, 0.0);
+  if (df_slot.empty()) df_slot.assign(n_, 0);
 }
 
 void Block::enable_moving_solids()
@@ -114,7 +113,7 @@ std::vector<std::pair<const char *, std::size_t>> Block::bytes_by_field() const
           {"node_force", vb(node_force)},
           {"solid_velocity", solid_velocity.bytes()},
           {"solid_force", vb(solid_force)},
-          {"df", vb(df_coef) + vb(df_moments)},
+          {"df", vb(df_slot) + vb(df_pool)},
           {"links", vb(wall_links) + vb(wall_link_rows)}};
 }
 

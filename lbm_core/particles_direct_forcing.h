@@ -16,10 +16,11 @@
 // moments and external force as the stream-collide kernel itself pulls them (gas links
 // reconstructed, solid links bounced back, gravity and node_force F/2 shift). The coupling is
 // therefore applied inside the kernel, in the same sweep that computes those moments:
-//   before_stream  lists the nodes of every particle and writes per node A = sum of w and
-//                  B = sum of w u_p(r) over the particles covering it (Block::df_coef);
+//   before_stream  finds the nodes of every particle, gives each covered cell a slot
+//                  (Block::df_slot, df_pool) and writes there A = sum of w and B = sum of
+//                  w u_p(r) over the particles covering it;
 //   the kernel     computes u_f, adds the reaction -rho (A u_f - B) through the Guo term and
-//                  stores rho and u_f (Block::df_moments);
+//                  stores rho and u_f in the slot;
 //   after_stream   sums each particle's w rho (u_f - u_p) and torques from those moments.
 // The collision then sees (u_f + u_p)/2 at a node of one particle, and the node's post-collision
 // momentum is rho u_p (dead-beat for every mode). Using instead the previous step's velocity
@@ -28,7 +29,9 @@
 // PDFs once (a separate gather pass re-read 19 PDF rows per node from memory: 40 % of the
 // coupled benchmark) and needs no copy of the kernel's link rules here.
 //
-// Threads (OpenMP): nodes are listed in parallel over particles; A and B are written in
+// Storage: only the forced nodes hold data (a 4-byte slot index per cell, a 64-byte slot per
+// node, each particle's nodes as row spans of 8 bytes per row), not 64 bytes for every cell.
+// Threads (OpenMP): row spans are found in parallel over particles; slots, A and B are written in
 // parallel over disjoint slabs of cells, each cell's contributions added in particle order
 // (overlapping particles included); loads are summed per particle by one thread in a fixed
 // order (block, image, z, y, x). Results are bitwise independent of the thread count.
@@ -57,6 +60,7 @@
 #include "particles_types.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace lbfs {
@@ -97,8 +101,8 @@ struct DirectForcingStats {
 
 class DirectForcing : public Coupling {
  public:
-  // Enables Block::df_coef / df_moments on the fluid. One DirectForcing per fluid: it owns
-  // df_coef (each call clears the nodes of its previous call).
+  // Enables Block::df_slot / df_pool on the fluid. One DirectForcing per fluid: it owns them
+  // (each call clears the slots of its previous call).
   explicit DirectForcing(Fluid &fluid, DirectForcingOptions options = {});
 
   void set_particles(const SphereState *p, std::size_t n);    // copied
@@ -111,8 +115,8 @@ class DirectForcing : public Coupling {
   void after_stream(Fluid &fluid) override;
   bool has_after_stream() const override { return true; }
   const char *name() const override { return "direct forcing"; }
-  const char *reads() const override { return "particles, flags, fill (before); df_moments (after)"; }
-  const char *writes() const override { return "df_coef (before); loads, interior loads, immersion (after)"; }
+  const char *reads() const override { return "particles, flags, fill (before); df_pool moments (after)"; }
+  const char *writes() const override { return "df_slot, df_pool (before); loads, interior loads, immersion (after)"; }
 
   // Loads of the last step; throws if before_stream ran without its after_stream.
   const std::vector<SphereLoad> &loads() const;
@@ -123,22 +127,36 @@ class DirectForcing : public Coupling {
   const std::vector<SphereImmersion> &immersion() const { return immersion_; }
   const std::vector<unsigned char> &outside_liquid() const { return outside_; }
   const DirectForcingStats &stats() const { return stats_; }
+  // Bytes the direct forcing holds (capacities): Block::df_slot and df_pool of fluid's blocks,
+  // and its own per-particle spans and shared-node lists.
+  std::size_t bytes(const Fluid &fluid) const;
 
  private:
-  struct Entry {
-    std::size_t cell;
-    double w;             // node weight (1 in liquid, the fill level in interface cells)
-    Eigen::Vector3d r;    // node position relative to the particle centre
+  // One image of a particle on one block: its centre, cell box, the pool slot of its first node
+  // and where its row spans start (ParticleNodes::spans).
+  struct ImageBox {
+    double cen[3];
+    int lo[3], hi[3];
+    std::size_t first, rows;
   };
-  // The nodes of one particle on one block, in visiting order (image, z, y, x), and the range
-  // of their cell indices (for the slab-parallel scatter).
-  struct NodeList {
-    std::vector<Entry> e;
-    std::size_t cmin = 0, cmax = 0;
+  // The nodes of one particle on one block, as row spans: nodes are those of the voxelisation
+  // (|r|^2 < a^2, of any cell type), in visiting order (image, z, y, x); node j of the particle
+  // owns pool slot first + j. cmin, cmax: the range of their cell indices.
+  struct ParticleNodes {
+    std::vector<ImageBox> boxes;
+    std::vector<int> spans;    // per row of every box (z, then y): first and last x (last < first: none)
+    std::size_t nodes = 0, cmin = 0, cmax = 0;
   };
-  void list_particle(Fluid &fluid, std::size_t k, DirectForcingStats &st);
-  void scatter_block(Block &b, std::size_t bi);
-  void sum_loads(Fluid &fluid, std::size_t k);
+  // A node whose moments or weight are not in its own slot the plain way: a node of a cell that
+  // several particles cover (w: the node's weight, slot: the slot the kernel used for the cell).
+  struct Shared {
+    std::size_t node;
+    double w;
+    std::size_t slot;
+  };
+  void span_particle(const Fluid &fluid, std::size_t k);
+  void fill_block(Block &b, std::size_t bi);
+  void sum_loads(const Fluid &fluid, std::size_t k);
 
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
@@ -147,10 +165,13 @@ class DirectForcing : public Coupling {
   std::vector<SphereState> prev_;    // empty: no interior loads
   std::vector<SphereImmersion> immersion_;
   std::vector<unsigned char> outside_;
-  // lists_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's
-  // (old_n_ particles), whose node forces this call removes. Capacities are kept between calls.
-  std::vector<NodeList> lists_, old_;
-  std::size_t old_n_ = 0, last_n_ = 0, nblocks_ = 0;
+  // nodes_[bi * n + k]: this call's nodes of particle k on block bi; old_ the previous call's,
+  // whose slots this call clears. Capacities are kept between calls.
+  std::vector<ParticleNodes> nodes_, old_;
+  // shared_[bi]: the shared nodes of block bi, by node slot; per-thread lists while filling.
+  std::vector<std::vector<Shared>> shared_, shared_thread_;
+  std::vector<std::vector<unsigned char>> outside_thread_;
+  std::size_t nblocks_ = 0;
   bool pending_ = false;    // before_stream done, after_stream not yet
   DirectForcingStats stats_;
 };
