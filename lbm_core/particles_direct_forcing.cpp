@@ -137,7 +137,15 @@ void DirectForcing::before_stream(Fluid &fluid)
     if (total >= 0x7FFFFFFFu)
       throw Error("lbfs::DirectForcing: " + std::to_string(total) +
                   " particle nodes on one block; at most 2^31 - 2 are supported (split the lattice over more blocks)");
-    blocks[bi].df_pool.resize(8 * total);
+    // The pool is rebuilt every call: when it must grow, free it before allocating the larger
+    // one (a plain resize holds both, a transient of the whole pool: 83 MB, 19 B per cell, on
+    // the N = 2000 main job), with 1/8 headroom so that a growing contact zone reallocates rarely.
+    std::vector<double> &pool = blocks[bi].df_pool;
+    if (8 * total > pool.capacity()) {
+      std::vector<double>().swap(pool);
+      pool.reserve(8 * total + total);
+    }
+    pool.resize(8 * total);
     fill_block(blocks[bi], bi);
   }
   for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
