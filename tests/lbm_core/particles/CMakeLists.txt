@@ -40,3 +40,12 @@ foreach(t MatrixTau055 MatrixTau060)
   set_tests_properties(ParticlesSettlingLong.${t} PROPERTIES LABELS "lbm_core;particles;coupling;long"
                        ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)
 endforeach()
+
+# Drag at Re 10-30 against Schiller-Naumann (issue 14): lbm_core;particles;coupling;long.
+lbfs_particle_gtest(lbm_core_particles_drag_re_tests "" test_particles_drag_re.cpp)
+foreach(t SchillerNaumannRe10 SchillerNaumannRe30)
+  add_test(NAME ParticlesDragRe.${t}
+           COMMAND lbm_core_particles_drag_re_tests --gtest_filter=ParticlesDragRe.${t})
+  set_tests_properties(ParticlesDragRe.${t} PROPERTIES LABELS "lbm_core;particles;coupling;long"
+                       ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)
+endforeach()
