@@ -38,9 +38,9 @@ struct StreamSpec {
   double fringe_max = 0.5;    // relaxation rate at the slab's middle (sin^2 profile)
   // Fringe end -> sphere centre: 16 a. The fringe's uniform inflow acts on the sphere at a
   // distance: at lt = 96, 8 a made the speed 0.70 % lower, at lt = 64 0.28 % (not a 1/lt^2
-  // effect, so it would spoil the extrapolation); 24 a changes it by < 0.1 % (docs).
+  // effect, so it would spoil the extrapolation); 24 a changes it by 0.02 % (lt = 96, Re 10).
   int upstream = 80;
-  // At least min_steps (the runs settle to 1e-4 per window after 3000-3500 steps, before the
+  // At least min_steps (the runs settle to 1e-4 per window after 3000-4000 steps, before the
   // transit fringe -> fringe, (lx - fringe) / U = 4300 steps at Re 10, 2900 at Re 30).
   int min_steps = 3000, max_steps = 20000, window = 500;
   double steady = 2e-4;       // stop when two windows' mean forces differ by less (relative)
