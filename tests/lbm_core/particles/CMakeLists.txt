@@ -43,7 +43,7 @@ endforeach()
 
 # Drag at Re 10-30 against Schiller-Naumann (issue 14): lbm_core;particles;coupling;long.
 lbfs_particle_gtest(lbm_core_particles_drag_re_tests "" test_particles_drag_re.cpp)
-foreach(t SchillerNaumannRe10 SchillerNaumannRe30)
+foreach(t SchillerNaumannRe10 SchillerNaumannRe30 FreeSphereHoversAtFixedSphereDrag)
   add_test(NAME ParticlesDragRe.${t}
            COMMAND lbm_core_particles_drag_re_tests --gtest_filter=ParticlesDragRe.${t})
   set_tests_properties(ParticlesDragRe.${t} PROPERTIES LABELS "lbm_core;particles;coupling;long"

@@ -44,6 +44,10 @@ struct StreamSpec {
   // transit fringe -> fringe, (lx - fringe) / U = 4300 steps at Re 10, 2900 at Re 30).
   int min_steps = 3000, max_steps = 20000, window = 500;
   double steady = 2e-4;       // stop when two windows' mean forces differ by less (relative)
+  // free_rho > 0: the sphere is free along x (density free_rho, the fix's velocity Verlet with
+  // the implicit Ladd term and the quiet coupling, as settling_scenario.h), held against the
+  // stream by the force hold; it hovers where its drag is hold.
+  double free_rho = 0.0, hold = 0.0;
 };
 
 struct StreamRun {
@@ -54,6 +58,7 @@ struct StreamRun {
   double force = 0.0;         // mean drag of the last window
   double change = 0.0;        // relative change of the last two windows' means
   double lift = 0.0;          // |F_y, F_z| / F_x (symmetry check)
+  double v = 0.0;             // free body: mean x velocity of the last window
 };
 
 inline StreamRun stream_drag(const StreamSpec &sp)
@@ -72,9 +77,25 @@ inline StreamRun stream_drag(const StreamSpec &sp)
   // Off the lattice's symmetry planes, as in ParticlesDrag.
   const double c = 0.5 * (sp.lt - 1);
   std::vector<SphereState> s{sphere_at(sp.fringe + sp.upstream + 0.2, c - 0.1, c + 0.15, sp.radius)};
-  MovingSpheres bb(*fluid);
+  const bool free = sp.free_rho > 0.0;
+  MovingSphereOptions quiet;
+  if (free) {
+    quiet.constant_volume = true;
+    quiet.refill_nonequilibrium = true;
+    quiet.load_release_steps = 5.0;
+  }
+  MovingSpheres bb(*fluid, quiet);
   bb.set_spheres(s);
   bb.place(*fluid);
+  const double mass = sp.free_rho * 4.0 / 3.0 * M_PI * std::pow(sp.radius, 3);
+  if (free) {
+    std::vector<SphereResponse> resp(1);
+    resp[0].mass = mass;
+    resp[0].inertia = 0.4 * mass * sp.radius * sp.radius;
+    resp[0].h = 0.5;
+    bb.set_response(resp);
+  }
+  double vx = 0.0, fprev = -sp.hold, vsum = 0.0;
   std::vector<double> sigma(sp.fringe);
   for (int x = 0; x < sp.fringe; ++x) sigma[x] = sp.fringe_max * std::pow(std::sin(M_PI * (x + 0.5) / sp.fringe), 2);
   // After stream-collide (post-collision PDFs, before the halo exchange): f += sigma (f^eq(rho, U) - f).
@@ -94,6 +115,11 @@ inline StreamRun stream_drag(const StreamSpec &sp)
   LiquidStepper st(*fluid, Couplings{&bb, &hook});
   double prev = 0.0, sum = 0.0, side = 0.0;
   for (int k = 1; k <= sp.max_steps; ++k) {
+    if (free) {    // x only: y, z and the rotation stay 0
+      s[0].v[0] = vx + 0.5 * fprev / mass;
+      s[0].x[0] += s[0].v[0];
+      bb.set_spheres(s);
+    }
     try {
       st.step();
     } catch (const UnstableError &) {
@@ -101,6 +127,11 @@ inline StreamRun stream_drag(const StreamSpec &sp)
       break;
     }
     const SphereLoad &ld = bb.loads()[0];
+    if (free) {
+      fprev = ld.force[0] - sp.hold;
+      vx = s[0].v[0] + 0.5 * fprev / mass;
+      vsum += vx;
+    }
     sum += ld.force[0];
     side += std::hypot(ld.force[1], ld.force[2]);
     r.steps = k;
@@ -109,8 +140,9 @@ inline StreamRun stream_drag(const StreamSpec &sp)
     r.change = prev != 0.0 ? std::abs(mean / prev - 1.0) : 1.0;
     r.force = mean;
     r.lift = side / sum;
+    r.v = vsum / sp.window;
     prev = mean;
-    sum = side = 0.0;
+    sum = side = vsum = 0.0;
     if (!std::isfinite(mean)) {
       r.finite = false;
       break;

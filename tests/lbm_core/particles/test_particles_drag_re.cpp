@@ -47,8 +47,16 @@ TEST(ParticlesDragReDiag, DISABLED_Print)
   sp.upstream = static_cast<int>(env("LBFS_UP", sp.upstream));
   sp.max_steps = static_cast<int>(env("LBFS_STEPS", sp.max_steps));
   sp.window = static_cast<int>(env("LBFS_WINDOW", sp.window));
+  sp.free_rho = env("LBFS_FREE_RHO", 0.0);
+  sp.hold = env("LBFS_HOLD", 0.0);
   const StreamRun r = stream_drag(sp);
   print("diag", sp, r);
+  if (sp.free_rho > 0.0) {
+    const double u_sn = schiller_naumann_speed(sp.hold, sp.radius, (sp.tau - 0.5) / 3.0);
+    std::printf("[ drag, Re ] free body rho_s %.2f held by %.5e: v %.4e (%+.2f %% of U), U - v %.5e, "
+                "against U_SN(hold) %+.2f %%\n", sp.free_rho, sp.hold, r.v, 100.0 * r.v / r.u, r.u_inf - r.v,
+                100.0 * ((r.u_inf - r.v) / u_sn - 1.0));
+  }
 }
 
 // Terminal velocity against Schiller-Naumann at Re = 2 a U / nu = 10 (tau 0.6, U = 1/30) and
@@ -107,6 +115,28 @@ void schiller_naumann(double re, double tau)
   EXPECT_LT(d[1], d[2]) << "Re " << re;
   EXPECT_LT(worst, 0.003) << "Re " << re;
   EXPECT_NEAR(d_inf, 0.0, 0.05) << "Re " << re;
+}
+
+// The same drag on a moving body: at Re 10, lt = 48, a free sphere (rho_s = 2, the fix's
+// integration and quiet coupling) held against the stream by the fixed sphere's drag F must
+// hover: its drift v = U - U_rel, the change of terminal velocity between the fixed and the
+// moving bounce-back sphere, below 1.5 % of U (the settling matrices' one-speed bound is 2 %).
+// Steady: its mean load equals F to 0.1 %.
+TEST(ParticlesDragRe, FreeSphereHoversAtFixedSphereDrag)
+{
+  StreamSpec sp;
+  sp.lt = 48;
+  const StreamRun fixed = stream_drag(sp);
+  ASSERT_TRUE(fixed.finite);
+  sp.free_rho = 2.0;
+  sp.hold = fixed.force;
+  sp.max_steps = 5000;
+  const StreamRun r = stream_drag(sp);
+  ASSERT_TRUE(r.finite);
+  std::printf("[ drag, Re ] free sphere held by F = %.5e: v %+.2f %% of U, load %.5e (%+.3f %%)\n", sp.hold,
+              100.0 * r.v / r.u, r.force, 100.0 * (r.force / sp.hold - 1.0));
+  EXPECT_NEAR(r.force / sp.hold, 1.0, 1e-3);
+  EXPECT_LT(std::abs(r.v / r.u), 0.015);
 }
 
 TEST(ParticlesDragRe, SchillerNaumannRe10) { schiller_naumann(10.0, 0.6); }
