@@ -1,10 +1,10 @@
 #pragma once
 // A bounce-back sphere, fixed or free along the stream, in a uniform stream at finite Reynolds
 // number (issue 14: terminal velocity against Schiller-Naumann drag at Re ~ 10-30). The box is
-// fringe slab at the start of the x axis relaxes the liquid to the free stream (rho, U, 0, 0)
-// (Spalart & Watmuff 1993; Nordstroem, Nordin & Henningson 1999, SIAM J. Sci. Comput. 20,
-// 1365), so the sphere sees a uniform inflow instead of the wakes of its periodic images, and
-// only the transverse images confine it.
+// periodic on all faces; a fringe slab at the start of the x axis relaxes the liquid to the
+// free stream (rho, U, 0, 0) (Spalart & Watmuff 1993; Nordstroem, Nordin & Henningson 1999,
+// SIAM J. Sci. Comput. 20, 1365), so the sphere sees a uniform inflow instead of the wakes of
+// its periodic images, and only the transverse images confine it.
 #include "particle_scenarios.h"
 
 #include <cmath>
