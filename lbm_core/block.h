@@ -144,8 +144,9 @@ class Block {
   void enable_moving_solids();
   void enable_solid_force();
   void enable_direct_forcing();
-  // Rows of the sparse fields: row of cell c = c / stride_extent().x (ghost rows included).
-  std::size_t nrows() const { return static_cast<std::size_t>(sy_) * sz_; }
+  // Rows of the sparse fields: row of cell c = c / stride_extent().x, ghost rows and the two
+  // planes of the PDF shift included, so a per-row field covers every index below ncells().
+  std::size_t nrows() const { return n_ / static_cast<std::size_t>(sx_); }
   // Holds macro and excess on the rows within one row (y, z) of a row that has an interface cell
   // (ghosts included): every cell whose moments or excess this step writes (serial).
   void hold_surface_rows();
