@@ -135,9 +135,9 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   // Face forces of the wall links, per row (summed in row order after the loop, so they do not
   // depend on the number of threads).
   static thread_local std::vector<double> row_ff;
-  static thread_local std::vector<unsigned char> row_has_ff;
+  static thread_local std::vector<unsigned char> row_has_ff;    // set by every row of the sweep
   row_ff.resize(18 * static_cast<std::size_t>(e.y) * e.z);
-  row_has_ff.assign(static_cast<std::size_t>(e.y) * e.z, 0);
+  row_has_ff.resize(static_cast<std::size_t>(e.y) * e.z);
   if (b.wall_link_rows.empty()) build_wall_links(b);
   double *rff = row_ff.data();    // thread_local: the loop's threads use these pointers
   unsigned char *rhf = row_has_ff.data();
