@@ -133,6 +133,22 @@ TEST(MpiHalo, ReduceBatchesSumsAndMaxesIntoOneCollective)
   EXPECT_TRUE(std::isnan(nan_max));
 }
 
+// A collapsing dam for the step-level tests: liquid in x < xl, z < zl, gravity along -z.
+FluidParams dam_params()
+{
+  FluidParams prm;
+  prm.gravity = {0.0, 0.0, -1e-4};
+  return prm;
+}
+void init_dam(Fluid &fluid, int xl, int zl)
+{
+  fluid.initialize([xl, zl](Int3 c) {
+    CellInit ci;
+    ci.type = c.x < xl && c.z < zl ? kLiquid : kGas;
+    return ci;
+  });
+}
+
 TEST(MpiHalo, FreeSurfaceStepIsTwoCollectives)
 {
   // Stage 1 (mass, wall forces, max |u|, interface count) and stage 7 (interface count, pool,
@@ -141,14 +157,8 @@ TEST(MpiHalo, FreeSurfaceStepIsTwoCollectives)
   const Grid g = make_grid(d);
   auto halo = std::make_unique<MpiHaloExchange>(d, MPI_COMM_WORLD, g.grid, g.offset, g.extent);
   const MpiHaloExchange &h = *halo;
-  FluidParams prm;
-  prm.gravity = {0.0, 0.0, -1e-4};
-  Fluid fluid(d, prm, std::move(halo));
-  fluid.initialize([](Int3 c) {
-    CellInit ci;
-    ci.type = c.x < 6 && c.z < 7 ? kLiquid : kGas;
-    return ci;
-  });
+  Fluid fluid(d, dam_params(), std::move(halo));
+  init_dam(fluid, 6, 7);
   FreeSurfaceStepper stepper(fluid);
   const long long before = h.collectives();
   for (int s = 0; s < 10; ++s) stepper.step();
@@ -189,20 +199,21 @@ TEST(MpiHalo, TrafficPerStepIsTheFaceSlabsOfTheScheduledExchanges)
     halo->exchange(Field::kPdf);
     EXPECT_EQ(h.bytes_sent() - b0, cells * 19 * 8);
   }
-  FluidParams prm;
-  prm.gravity = {0.0, 0.0, -1e-4};
-  Fluid fluid(d, prm, std::move(halo));
-  fluid.initialize([](Int3 c) {
-    CellInit ci;
-    ci.type = c.x < 7 && c.z < 6 ? kLiquid : kGas;
-    return ci;
-  });
+  Fluid fluid(d, dam_params(), std::move(halo));
+  init_dam(fluid, 7, 6);
   FreeSurfaceStepper stepper(fluid);
   const long long b0 = h.bytes_sent(), m0 = h.messages_sent();
   const int steps = 10;
   for (int s = 0; s < steps; ++s) stepper.step();
-  const long long per_face_cell = 5 * 2 + (4 + 4 + 1 + 19) * 8;
-  EXPECT_EQ(per_face_cell, 234);
+  const long long per_face_cell = 5 * 2 + (4 + 4 + 1 + 19) * 8;    // by hand: 234
+  long long from_views = 0;    // the same from the fields as the exchange sees them
+  Block &blk = fluid.blocks()[0];
+  for (Field f : {Field::kFlags, Field::kFlags, Field::kFlags, Field::kFlags, Field::kFlags,
+                  Field::kMacro, Field::kExcess, Field::kFill, Field::kPdf}) {
+    const Block::FieldView v = blk.view(f);
+    from_views += static_cast<long long>(v.ncomp) * static_cast<long long>(v.elem_size);
+  }
+  EXPECT_EQ(from_views, per_face_cell);
   EXPECT_EQ(h.bytes_sent() - b0, steps * cells * per_face_cell);
   int faces = 0;
   for (int a = 0; a < 3; ++a)
