@@ -148,24 +148,23 @@ TEST(FixLBMdSubsteps, RestartCarriesThePendingHalf)
     for (int i = 1; i <= 29; ++i) s.push_back(lmp.fixv("lb", i));
     return s;
   };
+  auto set_up = [&](Instance &lmp) {
+    lmp.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p f",
+              "region box block 0 4 0 4 0 4.4", "create_box 1 box", "timestep 3.333333333333e-4"});
+    lmp.cmds(bodies);
+    lmp.cmds(motion);
+    lmp.cmd(fix);
+  };
   std::vector<double> ref;
   {
     Instance a;
-    a.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p f",
-            "region box block 0 4 0 4 0 4.4", "create_box 1 box", "timestep 3.333333333333e-4"});
-    a.cmds(bodies);
-    a.cmds(motion);
-    a.cmd(fix);
+    set_up(a);
     a.cmd("run 301");
     ref = state(a);
   }
   {
     Instance b;
-    b.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary p p f",
-            "region box block 0 4 0 4 0 4.4", "create_box 1 box", "timestep 3.333333333333e-4"});
-    b.cmds(bodies);
-    b.cmds(motion);
-    b.cmd(fix);
+    set_up(b);
     b.cmd("run 151"); // the last LB step at MD step 150: mid-interval
     b.cmd("write_restart mds_half.restart");
   }
