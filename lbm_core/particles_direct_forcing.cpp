@@ -352,106 +352,114 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
 
 // Force and torque on particle k from the moments the kernel stored in the slots of its nodes:
 // each node gives w rho (u_f - u_p), summed in visiting order (block, image, z, y, x); the
-// immersion sums in the same order.
+// interior loads and the immersion sums in the same order, in the same walk. Every sum adds the
+// same terms in the same order as the vector formulas of the header (each term computed by the
+// same operations, the row-constant ones once per row), so the bits do not depend on how the
+// loop is arranged. Scalars, not Eigen: its 2-wide packets over 3-vectors stored and reloaded
+// overlapping halves on the stack (a store-forwarding stall per node).
 void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
+{
+  if (prev_.empty())
+    sum_loads_impl<false>(fluid, k);
+  else
+    sum_loads_impl<true>(fluid, k);
+}
+
+template <bool Interior>
+void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
 {
   const std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
-  const bool interior = !prev_.empty();
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero();
-  if (interior) {
-    dv = p.v - prev_[k].v;
-    dw = p.omega - prev_[k].omega;
-  }
-  // Calls fn(rx, ry, rz, w, mc) for every node in visiting order: w its weight and mc its slot's
-  // rho, u_f, or w = 0 and mc = nullptr where it is not forced. The sums below walk the nodes
-  // once per group (each sum still adds its terms in visiting order: the same bits): one loop
-  // with all 29 accumulators spilled them to the stack and stalled on store forwarding.
-  auto walk = [&](auto &&fn) {
-    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-      const Block &b = blocks[bi];
-      const Int3 o = b.offset();
-      const double *P = b.df_pool.data();
-      const ParticleNodes &pn = nodes_[bi * np + k];
-      if (pn.nodes == 0) continue;
-      const std::vector<Shared> &shb = shared_[bi];
-      auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
-                                 [](const Shared &x, std::size_t g) { return x.node < g; });
-      for (const ImageBox &bx : pn.boxes) {
-        const int *sp = pn.spans.data() + bx.rows;
-        std::size_t g = bx.first;
-        for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
-          for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
-            const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
-            for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
-              const double rx = x + o.x - bx.cen[0];
-              double w;
-              std::size_t ms = g;
-              if (sh != shb.end() && sh->node == g) {
-                w = sh->w;
-                ms = sh->slot;
-                ++sh;
-              } else {
-                w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
-              }
-              fn(rx, ry, rz, w, w == 0.0 ? nullptr : P + 8 * ms + 4);
+  const double v[3] = {p.v[0], p.v[1], p.v[2]}, om[3] = {p.omega[0], p.omega[1], p.omega[2]};
+  double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
+  if (Interior)
+    for (int d = 0; d < 3; ++d) {
+      dv[d] = p.v[d] - prev_[k].v[d];
+      dw[d] = p.omega[d] - prev_[k].omega[d];
+    }
+  // Loads: f = w rho (u_f - (v + omega x r)), force += f, torque += r x f, S -= r f^T.
+  double fs[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  // Interior: fi = w rho (dv + dw x r), force += fi, torque += r x fi.
+  double fi_s[3] = {0, 0, 0}, ti_s[3] = {0, 0, 0};
+  // Immersion: every node adds 1 and r, a forced one w and w r.
+  double nn = 0.0, nr[3] = {0, 0, 0}, nw = 0.0, nwr[3] = {0, 0, 0};
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Block &b = blocks[bi];
+    const Int3 o = b.offset();
+    const double *P = b.df_pool.data();
+    const ParticleNodes &pn = nodes_[bi * np + k];
+    if (pn.nodes == 0) continue;
+    const std::vector<Shared> &shb = shared_[bi];
+    auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
+                               [](const Shared &x, std::size_t g) { return x.node < g; });
+    for (const ImageBox &bx : pn.boxes) {
+      const int *sp = pn.spans.data() + bx.rows;
+      std::size_t g = bx.first;
+      for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
+        for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
+          if (sp[1] < sp[0]) continue;
+          const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
+          // Row constants of omega x r = (om1 rz - om2 ry, om2 rx - om0 rz, om0 ry - om1 rx)
+          // and of dw x r.
+          const double vc0 = v[0] + (om[1] * rz - om[2] * ry), om0rz = om[0] * rz, om0ry = om[0] * ry;
+          const double dc0 = dv[0] + (dw[1] * rz - dw[2] * ry), dw0rz = dw[0] * rz, dw0ry = dw[0] * ry;
+          for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
+            const double rx = x + o.x - bx.cen[0];
+            double w;
+            std::size_t ms = g;
+            if (sh != shb.end() && sh->node == g) {
+              w = sh->w;
+              ms = sh->slot;
+              ++sh;
+            } else {
+              w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
+            }
+            nn += 1.0;
+            nr[0] += rx;
+            nr[1] += ry;
+            nr[2] += rz;
+            if (w == 0.0) continue;    // not forced: no weight (gas, solid) or weight 0
+            nw += w;
+            nwr[0] += w * rx;
+            nwr[1] += w * ry;
+            nwr[2] += w * rz;
+            const double *mc = P + 8 * ms + 4;    // rho, u_f
+            const double wr = w * mc[0];
+            const double f[3] = {wr * (mc[1] - vc0), wr * (mc[2] - (v[1] + (om[2] * rx - om0rz))),
+                                 wr * (mc[3] - (v[2] + (om0ry - om[1] * rx)))};
+            const double r[3] = {rx, ry, rz};
+            for (int d = 0; d < 3; ++d) fs[d] += f[d];
+            ts[0] += r[1] * f[2] - r[2] * f[1];
+            ts[1] += r[2] * f[0] - r[0] * f[2];
+            ts[2] += r[0] * f[1] - r[1] * f[0];
+            for (int i = 0; i < 3; ++i)
+              for (int j = 0; j < 3; ++j) ss[i][j] -= r[i] * f[j];
+            if (Interior) {
+              const double fi[3] = {wr * dc0, wr * (dv[1] + (dw[2] * rx - dw0rz)), wr * (dv[2] + (dw0ry - dw[1] * rx))};
+              for (int d = 0; d < 3; ++d) fi_s[d] += fi[d];
+              ti_s[0] += r[1] * fi[2] - r[2] * fi[1];
+              ti_s[1] += r[2] * fi[0] - r[0] * fi[2];
+              ti_s[2] += r[0] * fi[1] - r[1] * fi[0];
             }
           }
-      }
+        }
     }
-  };
-  SphereLoad load, inner;
-  SphereStresslet st;
-  SphereImmersion im;
-  // f = w rho (u_f - (v + omega x r)), torque += r x f, S -= r f^T, written out in scalars (the
-  // same operations as Eigen's cross and outer products): Eigen's 2-wide packets over 3-vectors
-  // stored and reloaded overlapping halves on the stack (a store-forwarding stall per node).
-  double fs[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  const double v[3] = {p.v[0], p.v[1], p.v[2]}, om[3] = {p.omega[0], p.omega[1], p.omega[2]};
-  walk([&](double rx, double ry, double rz, double w, const double *mc) {
-    if (!mc) return;
-    const double r[3] = {rx, ry, rz};
-    const double wr = w * mc[0];
-    const double c[3] = {om[1] * r[2] - om[2] * r[1], om[2] * r[0] - om[0] * r[2], om[0] * r[1] - om[1] * r[0]};
-    double f[3];
-    for (int d = 0; d < 3; ++d) f[d] = wr * (mc[1 + d] - (v[d] + c[d]));
-    for (int d = 0; d < 3; ++d) fs[d] += f[d];
-    ts[0] += r[1] * f[2] - r[2] * f[1];
-    ts[1] += r[2] * f[0] - r[0] * f[2];
-    ts[2] += r[0] * f[1] - r[1] * f[0];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) ss[i][j] -= r[i] * f[j];
-  });
+  }
+  SphereLoad &load = loads_[k], &inner = interior_[k];
+  SphereStresslet &st = stresslets_[k];
+  SphereImmersion &im = immersion_[k];
+  im.nodes = nn;
+  im.weight = nw;
   for (int d = 0; d < 3; ++d) {
     load.force[d] = fs[d];
     load.torque[d] = ts[d];
     for (int j = 0; j < 3; ++j) st.s(d, j) = ss[d][j];
+    inner.force[d] = fi_s[d];
+    inner.torque[d] = ti_s[d];
+    im.r[d] = nr[d];
+    im.weighted_r[d] = nwr[d];
   }
-  if (interior)
-    walk([&](double rx, double ry, double rz, double w, const double *mc) {
-      if (!mc) return;
-      // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
-      const Eigen::Vector3d r(rx, ry, rz);
-      const Eigen::Vector3d fi = w * mc[0] * (dv + dw.cross(r));
-      inner.force += fi;
-      inner.torque += r.cross(fi);
-    });
-  walk([&](double rx, double ry, double rz, double w, const double *mc) {
-    im.nodes += 1.0;
-    im.r[0] += rx;
-    im.r[1] += ry;
-    im.r[2] += rz;
-    if (!mc) return;    // not forced: no weight (gas, solid) or weight 0
-    im.weight += w;
-    im.weighted_r[0] += w * rx;
-    im.weighted_r[1] += w * ry;
-    im.weighted_r[2] += w * rz;
-  });
-  loads_[k] = load;
-  stresslets_[k] = st;
-  interior_[k] = inner;
-  immersion_[k] = im;
 }
 
 }    // namespace lbfs

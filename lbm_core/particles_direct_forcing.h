@@ -157,6 +157,8 @@ class DirectForcing : public Coupling {
   void span_particle(const Fluid &fluid, std::size_t k);
   void fill_block(Block &b, std::size_t bi);
   void sum_loads(const Fluid &fluid, std::size_t k);
+  template <bool Interior>
+  void sum_loads_impl(const Fluid &fluid, std::size_t k);
 
   DirectForcingOptions opt_;
   std::vector<SphereState> parts_;
