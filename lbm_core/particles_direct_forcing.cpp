@@ -285,9 +285,15 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
           }
         }
         const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
-        for (int x = xa; x <= xb; ++x) {
+        // u_p = v + omega x r with omega x r = (om1 rz - om2 ry, om2 rx - om0 rz, om0 ry - om1 rx):
+        // the row-constant parts once per row (the same operations as Eigen's cross()).
+        const double u0 = p.v[0] + (p.omega[1] * rz - p.omega[2] * ry), om0rz = p.omega[0] * rz,
+                     om0ry = p.omega[0] * ry;
+        // This thread's part of the row: cells clo <= c0 + (x - xa) < chi.
+        const int xlo = c0 >= clo ? xa : xa + static_cast<int>(clo - c0);
+        const int xhi = c0 + static_cast<std::size_t>(xb - xa) < chi ? xb : xa + static_cast<int>(chi - 1 - c0);
+        for (int x = xlo; x <= xhi; ++x) {
           const std::size_t c = c0 + static_cast<std::size_t>(x - xa);
-          if (c < clo || c >= chi) continue;
           double *q = P + 8 * (g0 + static_cast<std::size_t>(x - xa));
           const std::uint8_t ty = b.type(c);
           double w = 1.0;
@@ -310,7 +316,7 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
             continue;
           }
           const double rx = x + o.x - bx.cen[0];
-          const Eigen::Vector3d u = p.v + p.omega.cross(Eigen::Vector3d(rx, ry, rz));    // u_p at the node
+          const double u[3] = {u0, p.v[1] + (p.omega[2] * rx - om0rz), p.v[2] + (om0ry - p.omega[1] * rx)};    // u_p at the node
           const std::int32_t s = S[c];
           if (s == 0) {
             const std::size_t g = g0 + static_cast<std::size_t>(x - xa);
