@@ -93,15 +93,15 @@ long long MovingSpheres::solid_cells(std::size_t k) const
   // state_ and the fluid's blocks are in the same order; cells lists hold ghosts too, so count
   // by the owner array over interior cells through the stored indices.
   for (const BlockState &s : state_)
-    for (std::size_t c : s.cells)
-      if (s.owner.get(0, c) == static_cast<int>(k) && s.next.get(0, c) == -2) ++cnt;    // marked interior
+    for (const SolidCell &e : s.cells)
+      if (s.owner.get(0, e.c) == static_cast<int>(k) && s.next.get(0, e.c) == -2) ++cnt;    // marked interior
   return cnt;
 }
 
-void MovingSpheres::body_velocity(const Block &b, std::size_t c, int k, double u[3]) const
+void MovingSpheres::body_velocity(const Block &b, Int3 l, int k, double u[3]) const
 {
   const SphereState &s = spheres_[k];
-  const Int3 l = b.coords(c), o = b.offset();
+  const Int3 o = b.offset();
   const DomainSpec &dom = b.domain();
   double r[3];
   for (int d = 0; d < 3; ++d)
@@ -134,7 +134,7 @@ void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
             const std::uint8_t t = b.type(c);
             if (is_solid(t) && s.owner.get(0, c) < 0) continue;    // wall, obstacle, foreign solid
             s.next.set(0, c, static_cast<int>(k));
-            s.next_cells.push_back(c);
+            s.next_cells.push_back(SolidCell{c, Int3{x, y, z}});
           }
         }
     });
@@ -144,11 +144,10 @@ void MovingSpheres::voxelise_block(const Block &b, BlockState &s)
 void MovingSpheres::place(Fluid &fluid) { revoxelise(fluid, false); }
 
 // exchange_[k] += scale * j (the momentum of cell c) and its moment about the centre of sphere k.
-void MovingSpheres::add_exchange(const Block &b, std::size_t c, int k, const double j[3],
-                                 double scale)
+void MovingSpheres::add_exchange(const Block &b, Int3 l, int k, const double j[3], double scale)
 {
   const SphereState &sp = spheres_[k];
-  const Int3 l = b.coords(c), o = b.offset();
+  const Int3 o = b.offset();
   const DomainSpec &dom = b.domain();
   double r[3], p[3], t[3];
   for (int d = 0; d < 3; ++d) {
@@ -181,7 +180,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     cover_r2_[k] = opt_.constant_volume ? constant_volume_r2(spheres_[k].x, spheres_[k].radius)
                                         : spheres_[k].radius * spheres_[k].radius;
   long long changed = 0;
-  std::vector<std::vector<std::size_t>> candidates(blocks.size());
+  std::vector<std::vector<SolidCell>> candidates(blocks.size());
 
   // Phase 1: new voxelisation; covered cells give their mass to the pool; uncovered cells are
   // set to gas for now ("pending": owner >= 0, next < 0).
@@ -189,11 +188,12 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     Block &b = blocks[bi];
     const Block &fb = b;    // PDF reads through the const accessor (the storage type is the block's)
     BlockState &s = state_[bi];
-    for (std::size_t c : s.cells) s.next.set(0, c, -1);    // clear the interior marks of solid_cells()
+    for (const SolidCell &e : s.cells) s.next.set(0, e.c, -1);    // clear the interior marks of solid_cells()
     voxelise_block(b, s);
-    for (std::size_t c : s.next_cells) {
+    for (const SolidCell &e : s.next_cells) {
+      const std::size_t c = e.c;
+      const Int3 l = e.l;
       const int k = s.next.get(0, c);
-      const Int3 l = b.coords(c);
       const bool interior = b.is_interior(l.x, l.y, l.z);
       if (s.owner.get(0, c) < 0) {    // newly covered
         const std::uint8_t t = b.type(c);
@@ -218,7 +218,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
             }
             const double share = t == kLiquid ? 1.0 : (rho > 0.0 ? m / rho : 0.0);
             for (double &jd : j) jd *= share;
-            add_exchange(b, c, k, j, 1.0);
+            add_exchange(b, l, k, j, 1.0);
           }
         }
         b.set_type(c, kMovingSolid);
@@ -227,10 +227,11 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         ++changed;
       }
       double u[3];
-      body_velocity(b, c, k, u);
+      body_velocity(b, l, k, u);
       for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
     }
-    for (std::size_t c : s.cells) {
+    for (const SolidCell &e : s.cells) {
+      const std::size_t c = e.c;
       if (s.next.get(0, c) >= 0) continue;    // still covered
       b.set_type(c, kGas);
       b.fill[c] = 0.0;
@@ -249,10 +250,10 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
       Block &b = blocks[bi];
       BlockState &s = state_[bi];
-      for (std::size_t c : s.cells) {
+      for (const SolidCell &e : s.cells) {
+        const std::size_t c = e.c;
         if (!pending(s, c)) continue;
-        const Int3 l = b.coords(c);
-        if (!b.is_interior(l.x, l.y, l.z)) continue;
+        if (!b.is_interior(e.l.x, e.l.y, e.l.z)) continue;
         bool fluid_nb = false;
         for (int i = 1; i < kQ && !fluid_nb; ++i) {
           const std::size_t nb = c + b.neighbour_offset(i);
@@ -260,7 +261,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         }
         if (fluid_nb) {
           b.set_type(c, kLiquid);
-          candidates[bi].push_back(c);
+          candidates[bi].push_back(e);
         } else {
           for (int i = 0; i < kQ; ++i) b.f(i, c) = 0.0;
           ++stats_.uncovered;
@@ -275,7 +276,8 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
       Block &b = blocks[bi];
       const Block &fb = b;
       BlockState &s = state_[bi];
-      for (std::size_t c : candidates[bi]) {
+      for (const SolidCell &e : candidates[bi]) {
+        const std::size_t c = e.c;
         bool gas_nb = false;
         double rho = 0.0;
         double fneq[kQ] = {};
@@ -301,7 +303,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         }
         rho = cnt > 0 ? rho / cnt : rho_gas;
         double u[3];
-        body_velocity(b, c, s.owner.get(0, c), u);
+        body_velocity(b, e.l, s.owner.get(0, c), u);
         double m = 0.0;
         for (int i = 0; i < kQ; ++i) {
           b.f(i, c) = feq(i, rho, u[0], u[1], u[2]) + (cnt > 0 ? fneq[i] / cnt : 0.0);
@@ -318,7 +320,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
           j[2] += fb.f(i, c) * kCz[i];
         }
         if (conserve)
-          add_exchange(b, c, s.owner.get(0, c), j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
+          add_exchange(b, e.l, s.owner.get(0, c), j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
         if (gas_nb) {
           const double phi = opt_.uncovered_interface_fill;
           b.set_type(c, kInterface);
@@ -343,21 +345,18 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
     BlockState &s = state_[bi];
-    for (std::size_t c : s.cells)
-      if (s.next.get(0, c) < 0) s.owner.set(0, c, -1);
-    for (std::size_t c : s.next_cells) s.owner.set(0, c, s.next.get(0, c));
+    for (const SolidCell &e : s.cells)
+      if (s.next.get(0, e.c) < 0) s.owner.set(0, e.c, -1);
+    for (const SolidCell &e : s.next_cells) s.owner.set(0, e.c, s.next.get(0, e.c));
     std::swap(s.cells, s.next_cells);
     // Mark interior solid cells (next = -2) for solid_cells(); cleared at the next call.
-    for (std::size_t c : s.cells) {
-      const Int3 l = b.coords(c);
-      s.next.set(0, c, b.is_interior(l.x, l.y, l.z) ? -2 : -1);
-    }
+    for (const SolidCell &e : s.cells) s.next.set(0, e.c, b.is_interior(e.l.x, e.l.y, e.l.z) ? -2 : -1);
     // Rows left with no cell of a body read -1 without being held (lists are in row order,
     // so each row is checked about once).
-    for (const std::vector<std::size_t> *list : {&s.cells, &s.next_cells}) {
+    for (const std::vector<SolidCell> *list : {&s.cells, &s.next_cells}) {
       std::size_t last = static_cast<std::size_t>(-1);
-      for (std::size_t c : *list) {
-        const std::size_t r = s.owner.row_of(c);
+      for (const SolidCell &e : *list) {
+        const std::size_t r = s.owner.row_of(e.c);
         if (r == last) continue;
         last = r;
         s.owner.release_if_empty(r);
@@ -394,11 +393,11 @@ void MovingSpheres::compute_loads(Fluid &fluid)
     // and a contended 2-thread barrier cost more than that in benchmark (c)).
 #pragma omp parallel for schedule(static) if (ncell >= 32768)
     for (long long j = 0; j < ncell; ++j) {
-      const std::size_t sc = s.cells[static_cast<std::size_t>(j)];
+      const std::size_t sc = s.cells[static_cast<std::size_t>(j)].c;
       CellLoad &cl = s.partial[static_cast<std::size_t>(j)];
       cl = CellLoad{};
       const SphereState &sp = spheres_[s.owner.get(0, sc)];
-      const Int3 ls = b.coords(sc);
+      const Int3 ls = s.cells[static_cast<std::size_t>(j)].l;
       const double us[3] = {b.solid_velocity.get(0, sc), b.solid_velocity.get(1, sc), b.solid_velocity.get(2, sc)};
       for (int i = 1; i < kQ; ++i) {
         // Fluid cell c = s + c_i pulls direction i from the solid s (as in stream_collide).
@@ -450,7 +449,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
     for (std::size_t j = 0; j < s.cells.size(); ++j) {
       const CellLoad &cl = s.partial[j];
       if (cl.links == 0) continue;
-      SphereLoad &load = loads_[s.owner.get(0, s.cells[j])];
+      SphereLoad &load = loads_[s.owner.get(0, s.cells[j].c)];
       for (int d = 0; d < 3; ++d) {
         load.force[d] += cl.force[d];
         load.torque[d] += cl.torque[d];
@@ -458,7 +457,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
       ladd += cl.ladd;
       links += cl.links;
       if (implicit) {
-        double *q = &kl[42 * static_cast<std::size_t>(s.owner.get(0, s.cells[j]))];
+        double *q = &kl[42 * static_cast<std::size_t>(s.owner.get(0, s.cells[j].c))];
         for (int x = 0; x < 36; ++x) q[x] += cl.k[x];
         for (int x = 0; x < 6; ++x) q[36 + x] += cl.l[x];
       }
@@ -555,11 +554,12 @@ double MovingSpheres::solve_implicit(Fluid &fluid, const std::vector<double> &kl
   std::vector<Block> &blocks = fluid.blocks();
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
-    for (std::size_t c : state_[bi].cells) {
+    for (const SolidCell &e : state_[bi].cells) {
+      const std::size_t c = e.c;
       const int k = state_[bi].owner.get(0, c);
       if (!(response_[k].mass > 0.0)) continue;
       double u[3];
-      body_velocity(b, c, k, u);
+      body_velocity(b, e.l, k, u);
       for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
     }
   }

@@ -115,18 +115,22 @@ class MovingSpheres : public Coupling {
     double k[36] = {};    // Ladd load per unit (v, omega): -k (v, omega) (implicit only)
     double l[6] = {};     // Ladd mass into liquid cells per unit (v, omega)
   };
+  struct SolidCell {    // a cell of a body: its index and local coordinates (no division per use)
+    std::size_t c;
+    Int3 l;
+  };
   struct BlockState {
     // Per cell, held only on the rows the bodies touch (row_field.h; -1 elsewhere):
     BasicRowField<int> owner{-1};    // sphere covering the cell (-1: none), ghosts included
     BasicRowField<int> next{-1};     // scratch for the new voxelisation
-    std::vector<std::size_t> cells, next_cells;
+    std::vector<SolidCell> cells, next_cells;
     std::vector<CellLoad> partial;    // per entry of cells, scratch of compute_loads()
   };
   void revoxelise(Fluid &fluid, bool conserve);
   void compute_loads(Fluid &fluid);
   void voxelise_block(const Block &b, BlockState &s);
-  void body_velocity(const Block &b, std::size_t c, int k, double u[3]) const;
-  void add_exchange(const Block &b, std::size_t c, int k, const double j[3], double scale);
+  void body_velocity(const Block &b, Int3 l, int k, double u[3]) const;
+  void add_exchange(const Block &b, Int3 l, int k, const double j[3], double scale);
   double solve_implicit(Fluid &fluid, const std::vector<double> &kl);
 
   MovingSphereOptions opt_;
