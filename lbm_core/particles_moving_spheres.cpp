@@ -389,16 +389,19 @@ void MovingSpheres::compute_loads(Fluid &fluid)
     const Int3 o = b.offset();
     const long long ncell = static_cast<long long>(s.cells.size());
     s.partial.resize(s.cells.size());
+    s.links.resize(s.cells.size());
     // Threads only pay off for many solid cells (one a = 10 impactor has ~4000: ~1 ms serial,
     // and a contended 2-thread barrier cost more than that in benchmark (c)).
 #pragma omp parallel for schedule(static) if (ncell >= 32768)
     for (long long j = 0; j < ncell; ++j) {
       const std::size_t sc = s.cells[static_cast<std::size_t>(j)].c;
-      CellLoad &cl = s.partial[static_cast<std::size_t>(j)];
-      cl = CellLoad{};
+      CellLoad cl;
       const SphereState &sp = spheres_[s.owner.get(0, sc)];
       const Int3 ls = s.cells[static_cast<std::size_t>(j)].l;
       const double us[3] = {b.solid_velocity.get(0, sc), b.solid_velocity.get(1, sc), b.solid_velocity.get(2, sc)};
+      double rs[3] = {0.0, 0.0, 0.0};    // the cell's position relative to the centre (implicit only)
+      if (implicit)
+        for (int d = 0; d < 3; ++d) rs[d] = displacement(o[d] + ls[d], sp.x[d], dom.size[d], dom.periodic(d));
       for (int i = 1; i < kQ; ++i) {
         // Fluid cell c = s + c_i pulls direction i from the solid s (as in stream_collide).
         const Int3 lc{ls.x + kCx[i], ls.y + kCy[i], ls.z + kCz[i]};
@@ -430,9 +433,7 @@ void MovingSpheres::compute_loads(Fluid &fluid)
           // Ladd term 6 w rho c.(v + omega x r_s) = 6 w rho (c, r_s x c).(v, omega): its load
           // is -6 w rho (c, r x c) (c, r_s x c)^T (v, omega), r the link mid-point.
           const double ci[3] = {double(kCx[i]), double(kCy[i]), double(kCz[i])};
-          double rs[3], q[3], rc[3];
-          for (int d = 0; d < 3; ++d)
-            rs[d] = displacement(o[d] + ls[d], sp.x[d], dom.size[d], dom.periodic(d));
+          double q[3], rc[3];
           cross(rs, ci, q);
           cross(r, ci, rc);
           const double wr = 6.0 * kW[i] * rho;
@@ -445,10 +446,12 @@ void MovingSpheres::compute_loads(Fluid &fluid)
         }
         ++cl.links;
       }
+      s.links[static_cast<std::size_t>(j)] = static_cast<int>(cl.links);
+      if (cl.links > 0) s.partial[static_cast<std::size_t>(j)] = cl;
     }
     for (std::size_t j = 0; j < s.cells.size(); ++j) {
+      if (s.links[j] == 0) continue;
       const CellLoad &cl = s.partial[j];
-      if (cl.links == 0) continue;
       SphereLoad &load = loads_[s.owner.get(0, s.cells[j].c)];
       for (int d = 0; d < 3; ++d) {
         load.force[d] += cl.force[d];

@@ -124,7 +124,10 @@ class MovingSpheres : public Coupling {
     BasicRowField<int> owner{-1};    // sphere covering the cell (-1: none), ghosts included
     BasicRowField<int> next{-1};     // scratch for the new voxelisation
     std::vector<SolidCell> cells, next_cells;
-    std::vector<CellLoad> partial;    // per entry of cells, scratch of compute_loads()
+    // Scratch of compute_loads(), per entry of cells: its links, and their loads where it has any
+    // (most cells of a body are inside it, without links: their 400-byte entry is not written).
+    std::vector<CellLoad> partial;
+    std::vector<int> links;
   };
   void revoxelise(Fluid &fluid, bool conserve);
   void compute_loads(Fluid &fluid);
