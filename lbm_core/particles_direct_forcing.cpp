@@ -95,6 +95,7 @@ std::size_t DirectForcing::bytes(const Fluid &fluid) const
   for (const std::vector<std::vector<Shared>> *v : {&shared_, &shared_thread_})
     for (const std::vector<Shared> &l : *v) sum += l.capacity() * sizeof(Shared);
   for (const std::vector<unsigned char> &l : outside_thread_) sum += l.capacity();
+  sum += split_.capacity() * sizeof(std::size_t) + mids_.capacity() * sizeof(mids_[0]);
   return sum;
 }
 
@@ -210,6 +211,32 @@ void DirectForcing::span_particle(const Fluid &fluid, std::size_t k)
   }
 }
 
+// split_[0 .. nt]: cell ranges [split_[t], split_[t + 1]) of nt threads holding about equal shares
+// of the nodes of block bi (each particle's nodes counted at the middle of its cell range), not
+// equal shares of the cells: the suspension fills the lower part of the lattice, and equal cell
+// ranges left one of two threads ~3/4 of the work. Any split gives the same sums (each cell's
+// contributions are added in particle order by the one thread that owns it).
+void DirectForcing::split_cells(std::size_t bi, std::size_t n, std::size_t nt)
+{
+  const std::size_t np = parts_.size();
+  mids_.clear();
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    const ParticleNodes &pn = nodes_[bi * np + k];
+    if (pn.nodes == 0) continue;
+    mids_.emplace_back(pn.cmin + (pn.cmax - pn.cmin) / 2, pn.nodes);
+    total += pn.nodes;
+  }
+  std::sort(mids_.begin(), mids_.end());
+  split_.assign(nt + 1, n);
+  split_[0] = 0;
+  std::size_t acc = 0, t = 1;
+  for (const auto &[mid, nodes] : mids_) {
+    acc += nodes;
+    for (; t < nt && acc * nt >= t * total; ++t) split_[t] = mid + 1;
+  }
+}
+
 // Slots of block bi: clear last call's, then fill this call's. The first particle (in index
 // order) covering a cell claims it with its node's own slot (A = w, B = w u_p); later particles
 // add their w and w u_p to that slot and are listed as shared nodes. Threads own disjoint ranges
@@ -233,8 +260,9 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t clo = n / nt * t + std::min(t, n % nt);
-    const std::size_t chi = clo + n / nt + (t < n % nt ? 1 : 0);
+#pragma omp single
+    split_cells(bi, n, nt);
+    const std::size_t clo = split_[t], chi = split_[t + 1];
     auto mine = [&](const ParticleNodes &pn) { return pn.nodes != 0 && pn.cmax >= clo && pn.cmin < chi; };
     // Calls fn(box, y, z, c0, xa, xb, j0) for each non-empty row span: cells c0 .. c0 + xb - xa,
     // the first being node j0 (slot box.first + j0 - ...) of the particle.

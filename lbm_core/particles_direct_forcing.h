@@ -61,6 +61,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace lbfs {
@@ -155,6 +156,7 @@ class DirectForcing : public Coupling {
     std::size_t slot;
   };
   void span_particle(const Fluid &fluid, std::size_t k);
+  void split_cells(std::size_t bi, std::size_t n, std::size_t nt);
   void fill_block(Block &b, std::size_t bi);
   void sum_loads(const Fluid &fluid, std::size_t k);
   template <bool Interior>
@@ -173,6 +175,8 @@ class DirectForcing : public Coupling {
   // shared_[bi]: the shared nodes of block bi, by node slot; per-thread lists while filling.
   std::vector<std::vector<Shared>> shared_, shared_thread_;
   std::vector<std::vector<unsigned char>> outside_thread_;
+  std::vector<std::size_t> split_;    // threads' cell ranges in fill_block (split_cells())
+  std::vector<std::pair<std::size_t, std::size_t>> mids_;    // scratch of split_cells()
   std::size_t nblocks_ = 0;
   bool pending_ = false;    // before_stream done, after_stream not yet
   DirectForcingStats stats_;
