@@ -6,7 +6,10 @@
 // fluid step / direct forcing / bounce-back (re-voxelisation + momentum exchange).
 // Usage: particles_bench [--tank 192x192x192] [--surface 150] [--n 2000] [--radii 5,6]
 //                        [--impactor-radius 10] [--impactor-speed 0.03] [--steps 20]
-//                        [--threads 1,2]
+//                        [--threads 1,2] [--repeat R]
+// --repeat R: then R times the direct forcing's passes alone on the last step's state, the
+// spheres given a rigid motion and a previous motion (so the interior-fluid sums run too): the
+// best time of before_stream and of after_stream (min over R: robust to a loaded machine).
 
 #include "bench_common.h"
 
@@ -58,6 +61,7 @@ struct Config {
   double r1 = 5.0, r2 = 6.0;
   double imp_radius = 10.0, imp_speed = 0.03;
   int steps = 20;
+  int repeat = 0;
   std::vector<int> threads;
 };
 
@@ -217,6 +221,25 @@ void run(const Config &cfg, int threads)
       check += (k + 1.0) * (d + 1.0) * (suspension.loads()[k].force[d] + 7.0 * suspension.loads()[k].torque[d]);
   std::printf("      impactor F = (%.3e, %.3e, %.3e); suspension sum Fz = %.3e; loads checksum %.17e\n",
               impactor.loads()[0].force[0], impactor.loads()[0].force[1], impactor.loads()[0].force[2], fz, check);
+  if (cfg.repeat < 1) return;
+  std::vector<SphereState> moving = parts;
+  for (std::size_t k = 0; k < moving.size(); ++k) {
+    moving[k].v = Eigen::Vector3d(1e-3, -2e-3, 3e-3) * std::cos(0.1 * k);
+    moving[k].omega = Eigen::Vector3d(-2e-4, 1e-4, 3e-4) * std::sin(0.1 * k);
+  }
+  double best_before = 1e30, best_after = 1e30;
+  for (int r = 0; r < cfg.repeat; ++r) {
+    suspension.set_particles(moving);
+    suspension.set_previous_motion(parts);
+    const auto a0 = Clock::now();
+    suspension.before_stream(*fluid);
+    const auto a1 = Clock::now();
+    suspension.after_stream(*fluid);    // on the slots' A and B (no kernel between): timing only
+    best_after = std::min(best_after, seconds_since(a1));
+    best_before = std::min(best_before, std::chrono::duration<double>(a1 - a0).count());
+  }
+  std::printf("      direct forcing alone, best of %d: before_stream %.2f ms, after_stream %.2f ms\n", cfg.repeat,
+              1e3 * best_before, 1e3 * best_after);
 }
 
 }    // namespace
@@ -249,6 +272,8 @@ int main(int argc, char **argv)
       cfg.imp_speed = std::stod(next());
     } else if (a == "--steps") {
       cfg.steps = std::stoi(next());
+    } else if (a == "--repeat") {
+      cfg.repeat = std::stoi(next());
     } else if (a == "--threads") {
       std::stringstream ss(next());
       std::string item;
@@ -256,13 +281,13 @@ int main(int argc, char **argv)
     } else {
       std::fprintf(stderr,
                    "usage: particles_bench [--tank NXxNYxNZ] [--surface Z] [--n N] [--radii R1,R2] "
-                   "[--impactor-radius R] [--impactor-speed U] [--steps S] [--threads 1,2]\n");
+                   "[--impactor-radius R] [--impactor-speed U] [--steps S] [--threads 1,2] [--repeat R]\n");
       return 2;
     }
   }
   // the impactor starts 0.3 radii above the surface and must fit below the lid
   if (cfg.tank.x < 8 || cfg.tank.y < 8 || cfg.tank.z < 8 || cfg.surface < 1 ||
-      cfg.surface + 1.3 * cfg.imp_radius >= cfg.tank.z - 1 || cfg.n < 0 || cfg.steps < 1 ||
+      cfg.surface + 1.3 * cfg.imp_radius >= cfg.tank.z - 1 || cfg.n < 0 || cfg.steps < 1 || cfg.repeat < 0 ||
       !(cfg.r1 > 0.0 && cfg.r2 > 0.0 && cfg.imp_radius > 0.0)) {
     std::fprintf(stderr,
                  "particles_bench: need a tank of at least 8^3, 1 <= surface with surface + "
