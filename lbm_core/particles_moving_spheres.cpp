@@ -162,6 +162,39 @@ void MovingSpheres::add_exchange(const Block &b, Int3 l, int k, const double j[3
   }
 }
 
+// solid_velocity = the body velocity of each cell c of list whose owner(c) >= 0, exactly as
+// set() would leave it: a row is allocated (serially) where a value is not zero, then the cells
+// are written in parallel into held rows (a large impactor has ~50 000 cells per step, serial
+// they left the second thread waiting).
+template <class Owner>
+void MovingSpheres::set_body_velocities(Block &b, const std::vector<SolidCell> &list, Owner owner)
+{
+  const long long n = static_cast<long long>(list.size());
+  vel_.resize(3 * list.size());
+  vel_owner_.resize(list.size());
+  const bool par = n >= 16384;
+#pragma omp parallel for schedule(static) if (par)
+  for (long long j = 0; j < n; ++j) {
+    const std::size_t i = static_cast<std::size_t>(j);
+    const int k = owner(list[i].c);
+    vel_owner_[i] = k;
+    if (k >= 0) body_velocity(b, list[i].l, k, &vel_[3 * i]);
+  }
+  BasicRowField<double> &sv = b.solid_velocity;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (vel_owner_[i] < 0) continue;
+    const double *u = &vel_[3 * i];
+    if (!(u[0] == 0.0 && u[1] == 0.0 && u[2] == 0.0) && !sv.held(sv.row_of(list[i].c))) sv.at(0, list[i].c);
+  }
+#pragma omp parallel for schedule(static) if (par)
+  for (long long j = 0; j < n; ++j) {
+    const std::size_t i = static_cast<std::size_t>(j), c = list[i].c;
+    if (vel_owner_[i] < 0 || !sv.held(sv.row_of(c))) continue;    // not held: all zero, reads so
+    double *q = sv.ref_cell(c);
+    for (int d = 0; d < 3; ++d) q[d * sv.row_len()] = vel_[3 * i + d];
+  }
+}
+
 void MovingSpheres::before_stream(Fluid &fluid)
 {
   revoxelise(fluid, true);
@@ -192,44 +225,41 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     voxelise_block(b, s);
     for (const SolidCell &e : s.next_cells) {
       const std::size_t c = e.c;
+      if (s.owner.get(0, c) >= 0) continue;    // covered before: only its velocity changes (below)
       const Int3 l = e.l;
       const int k = s.next.get(0, c);
       const bool interior = b.is_interior(l.x, l.y, l.z);
-      if (s.owner.get(0, c) < 0) {    // newly covered
-        const std::uint8_t t = b.type(c);
-        if (interior) {
-          double m = 0.0;
-          if (t == kLiquid)
-            for (int i = 0; i < kQ; ++i) m += fb.f(i, c);
-          else if (t == kInterface)
-            m = b.mass[c];
-          stats_.covered_mass += m;
-          ++stats_.covered;
-          // Its momentum goes to the body: sum f c of a liquid cell, the share m/rho of it of
-          // an interface cell (it holds m of a cell of density rho), nothing of gas.
-          if (conserve && is_fluid(t)) {
-            double rho = 0.0, j[3] = {0.0, 0.0, 0.0};
-            for (int i = 0; i < kQ; ++i) {
-              const double fi = fb.f(i, c);
-              rho += fi;
-              j[0] += fi * kCx[i];
-              j[1] += fi * kCy[i];
-              j[2] += fi * kCz[i];
-            }
-            const double share = t == kLiquid ? 1.0 : (rho > 0.0 ? m / rho : 0.0);
-            for (double &jd : j) jd *= share;
-            add_exchange(b, l, k, j, 1.0);
+      const std::uint8_t t = b.type(c);
+      if (interior) {
+        double m = 0.0;
+        if (t == kLiquid)
+          for (int i = 0; i < kQ; ++i) m += fb.f(i, c);
+        else if (t == kInterface)
+          m = b.mass[c];
+        stats_.covered_mass += m;
+        ++stats_.covered;
+        // Its momentum goes to the body: sum f c of a liquid cell, the share m/rho of it of
+        // an interface cell (it holds m of a cell of density rho), nothing of gas.
+        if (conserve && is_fluid(t)) {
+          double rho = 0.0, j[3] = {0.0, 0.0, 0.0};
+          for (int i = 0; i < kQ; ++i) {
+            const double fi = fb.f(i, c);
+            rho += fi;
+            j[0] += fi * kCx[i];
+            j[1] += fi * kCy[i];
+            j[2] += fi * kCz[i];
           }
+          const double share = t == kLiquid ? 1.0 : (rho > 0.0 ? m / rho : 0.0);
+          for (double &jd : j) jd *= share;
+          add_exchange(b, l, k, j, 1.0);
         }
-        b.set_type(c, kMovingSolid);
-        b.fill[c] = 0.0;
-        b.mass[c] = 0.0;
-        ++changed;
       }
-      double u[3];
-      body_velocity(b, l, k, u);
-      for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
+      b.set_type(c, kMovingSolid);
+      b.fill[c] = 0.0;
+      b.mass[c] = 0.0;
+      ++changed;
     }
+    set_body_velocities(b, s.next_cells, [&s](std::size_t c) { return s.next.get(0, c); });
     for (const SolidCell &e : s.cells) {
       const std::size_t c = e.c;
       if (s.next.get(0, c) >= 0) continue;    // still covered
@@ -557,14 +587,11 @@ double MovingSpheres::solve_implicit(Fluid &fluid, const std::vector<double> &kl
   std::vector<Block> &blocks = fluid.blocks();
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
-    for (const SolidCell &e : state_[bi].cells) {
-      const std::size_t c = e.c;
-      const int k = state_[bi].owner.get(0, c);
-      if (!(response_[k].mass > 0.0)) continue;
-      double u[3];
-      body_velocity(b, e.l, k, u);
-      for (int d = 0; d < 3; ++d) b.solid_velocity.set(d, c, u[d]);
-    }
+    const BlockState &s = state_[bi];
+    set_body_velocities(b, s.cells, [&](std::size_t c) {
+      const int k = s.owner.get(0, c);
+      return response_[k].mass > 0.0 ? k : -1;
+    });
   }
   return dladd;
 }

@@ -134,6 +134,8 @@ class MovingSpheres : public Coupling {
   void voxelise_block(const Block &b, BlockState &s);
   void body_velocity(const Block &b, Int3 l, int k, double u[3]) const;
   void add_exchange(const Block &b, Int3 l, int k, const double j[3], double scale);
+  template <class Owner>
+  void set_body_velocities(Block &b, const std::vector<SolidCell> &list, Owner owner);
   double solve_implicit(Fluid &fluid, const std::vector<double> &kl);
 
   MovingSphereOptions opt_;
@@ -144,6 +146,8 @@ class MovingSpheres : public Coupling {
   std::vector<SphereLoad> held_;        // load not yet released (load_release_steps)
   std::vector<SphereResponse> response_;
   std::vector<double> cover_r2_;    // squared covering radius of each sphere, this call
+  std::vector<double> vel_;         // scratch of set_body_velocities(): 3 per cell
+  std::vector<int> vel_owner_;
   MovingSphereStats stats_;
 };
 
