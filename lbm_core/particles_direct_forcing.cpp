@@ -16,6 +16,10 @@ namespace {
 
 constexpr int kRowsAhead = 3;
 
+// Two doubles in one SSE2 register (GCC/Clang vector extension): each lane's operations are the
+// scalar ones, bit for bit (-ffp-contract=off: no fused multiply-add).
+typedef double V2 __attribute__((vector_size(16)));
+
 // Whether the node at local x of a row (ry2 = ry^2, rz2 = rz^2) lies inside the sphere: the
 // voxelisation's test, rx^2 + ry^2 + rz^2 < a^2 with rx = x + ox - c, evaluated in the same order.
 struct RowTest {
@@ -412,12 +416,21 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
       dv[d] = p.v[d] - prev_[k].v[d];
       dw[d] = p.omega[d] - prev_[k].omega[d];
     }
-  // Loads: f = w rho (u_f - (v + omega x r)), force += f, torque += r x f, S -= r f^T.
-  double fs[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  // Interior: fi = w rho (dv + dw x r), force += fi, torque += r x fi.
-  double fi_s[3] = {0, 0, 0}, ti_s[3] = {0, 0, 0};
-  // Immersion: every node adds 1 and r, a forced one w and w r.
-  double nn = 0.0, nr[3] = {0, 0, 0}, nw = 0.0, nwr[3] = {0, 0, 0};
+  // The sums in pairs of lanes (two per SSE2 register: 15 registers of sums instead of 29, which
+  // spilled to the stack), each lane the same scalar sum (x - y as x + (-y), which is exact):
+  //   loads     f = w rho (u_f - (v + omega x r)): force, torque r x f, S -= r f^T;
+  //   interior  fi = w rho (dv + dw x r): force, torque r x fi;
+  //   immersion every node 1 and r, a forced one w and w r.
+  const V2 zero = {0.0, 0.0};
+  V2 a0 = zero;     // fs0, fi0
+  V2 fs = zero;     // fs1, fs2
+  V2 sc0 = zero;    // ss10, ss20
+  V2 s0 = zero, s1 = zero, s2 = zero;    // ss[i][1], ss[i][2]
+  V2 t12 = zero, tt0 = zero;             // ts1, ts2; ts0, ti0
+  V2 fis = zero, ti12 = zero;            // fi1, fi2; ti1, ti2
+  V2 n0 = zero, nyz = zero, w0 = zero, wyz = zero;    // nr0, nn; nr1, nr2; nwr0, nw; nwr1, nwr2
+  double ss00 = 0.0;
+  const V2 v12 = {v[1], v[2]}, om21 = {om[2], om[1]}, dv12 = {dv[1], dv[2]}, dw21 = {dw[2], dw[1]};
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     const Int3 o = b.offset();
@@ -436,8 +449,9 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
           const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
           // Row constants of omega x r = (om1 rz - om2 ry, om2 rx - om0 rz, om0 ry - om1 rx)
           // and of dw x r.
-          const double vc0 = v[0] + (om[1] * rz - om[2] * ry), om0rz = om[0] * rz, om0ry = om[0] * ry;
-          const double dc0 = dv[0] + (dw[1] * rz - dw[2] * ry), dw0rz = dw[0] * rz, dw0ry = dw[0] * ry;
+          const double vc0 = v[0] + (om[1] * rz - om[2] * ry), dc0 = dv[0] + (dw[1] * rz - dw[2] * ry);
+          const V2 kom = {om[0] * rz, om[0] * ry}, kdw = {dw[0] * rz, dw[0] * ry};
+          const V2 yz = {ry, rz}, ryy = {ry, ry}, rzz = {rz, rz};
           for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
             const double rx = x + o.x - bx.cen[0];
             double w;
@@ -449,33 +463,47 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
             } else {
               w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
             }
-            nn += 1.0;
-            nr[0] += rx;
-            nr[1] += ry;
-            nr[2] += rz;
+            const V2 x1 = {rx, 1.0};
+            n0 += x1;
+            nyz += yz;
             if (w == 0.0) continue;    // not forced: no weight (gas, solid) or weight 0
-            nw += w;
-            nwr[0] += w * rx;
-            nwr[1] += w * ry;
-            nwr[2] += w * rz;
+            const V2 ww = {w, w};
+            w0 += ww * x1;
+            wyz += ww * yz;
             const double *mc = P + 8 * ms + 4;    // rho, u_f
             const double wr = w * mc[0];
-            const double f[3] = {wr * (mc[1] - vc0), wr * (mc[2] - (v[1] + (om[2] * rx - om0rz))),
-                                 wr * (mc[3] - (v[2] + (om0ry - om[1] * rx)))};
-            const double r[3] = {rx, ry, rz};
-            for (int d = 0; d < 3; ++d) fs[d] += f[d];
-            ts[0] += r[1] * f[2] - r[2] * f[1];
-            ts[1] += r[2] * f[0] - r[0] * f[2];
-            ts[2] += r[0] * f[1] - r[1] * f[0];
-            for (int i = 0; i < 3; ++i)
-              for (int j = 0; j < 3; ++j) ss[i][j] -= r[i] * f[j];
+            const V2 wr2 = {wr, wr}, rxx = {rx, rx};
+            // (omega x r)_y,z = (om2 rx - om0 rz, om0 ry - om1 rx)
+            const V2 pr = om21 * rxx;
+            const V2 c12 = __builtin_shufflevector(pr, kom, 0, 3) - __builtin_shufflevector(kom, pr, 0, 3);
+            const V2 u12 = {mc[2], mc[3]};
+            const double f0 = wr * (mc[1] - vc0);
+            const V2 f12 = wr2 * (u12 - (v12 + c12)), ff0 = {f0, f0};
+            fs += f12;
+            ss00 -= rx * f0;
+            const V2 pyz0 = yz * ff0, px = rxx * f12;
+            sc0 -= pyz0;
+            s0 -= px;
+            s1 -= ryy * f12;
+            s2 -= rzz * f12;
+            // torque_y,z += (rz f0 - rx f2, rx f1 - ry f0)
+            t12 += __builtin_shufflevector(pyz0, px, 1, 2) - __builtin_shufflevector(px, pyz0, 1, 2);
+            V2 fi12 = zero;
+            double fi0 = 0.0;
             if (Interior) {
-              const double fi[3] = {wr * dc0, wr * (dv[1] + (dw[2] * rx - dw0rz)), wr * (dv[2] + (dw0ry - dw[1] * rx))};
-              for (int d = 0; d < 3; ++d) fi_s[d] += fi[d];
-              ti_s[0] += r[1] * fi[2] - r[2] * fi[1];
-              ti_s[1] += r[2] * fi[0] - r[0] * fi[2];
-              ti_s[2] += r[0] * fi[1] - r[1] * fi[0];
+              const V2 pd = dw21 * rxx;
+              const V2 ci12 = __builtin_shufflevector(pd, kdw, 0, 3) - __builtin_shufflevector(kdw, pd, 0, 3);
+              fi0 = wr * dc0;
+              fi12 = wr2 * (dv12 + ci12);
+              fis += fi12;
+              const V2 fff0 = {fi0, fi0};
+              const V2 qyz0 = yz * fff0, qx = rxx * fi12;
+              ti12 += __builtin_shufflevector(qyz0, qx, 1, 2) - __builtin_shufflevector(qx, qyz0, 1, 2);
             }
+            const V2 f0i0 = {f0, fi0};
+            a0 += f0i0;
+            // (ts0, ti0) += ry (f2, fi2) - rz (f1, fi1)
+            tt0 += ryy * __builtin_shufflevector(f12, fi12, 1, 3) - rzz * __builtin_shufflevector(f12, fi12, 0, 2);
           }
         }
     }
@@ -483,17 +511,15 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
   SphereLoad &load = loads_[k], &inner = interior_[k];
   SphereStresslet &st = stresslets_[k];
   SphereImmersion &im = immersion_[k];
-  im.nodes = nn;
-  im.weight = nw;
-  for (int d = 0; d < 3; ++d) {
-    load.force[d] = fs[d];
-    load.torque[d] = ts[d];
-    for (int j = 0; j < 3; ++j) st.s(d, j) = ss[d][j];
-    inner.force[d] = fi_s[d];
-    inner.torque[d] = ti_s[d];
-    im.r[d] = nr[d];
-    im.weighted_r[d] = nwr[d];
-  }
+  load.force = Eigen::Vector3d(a0[0], fs[0], fs[1]);
+  load.torque = Eigen::Vector3d(tt0[0], t12[0], t12[1]);
+  st.s << ss00, s0[0], s0[1], sc0[0], s1[0], s1[1], sc0[1], s2[0], s2[1];
+  inner.force = Interior ? Eigen::Vector3d(a0[1], fis[0], fis[1]) : Eigen::Vector3d::Zero();
+  inner.torque = Interior ? Eigen::Vector3d(tt0[1], ti12[0], ti12[1]) : Eigen::Vector3d::Zero();
+  im.nodes = n0[1];
+  im.weight = w0[1];
+  im.r = Eigen::Vector3d(n0[0], nyz[0], nyz[1]);
+  im.weighted_r = Eigen::Vector3d(w0[0], wyz[0], wyz[1]);
 }
 
 }    // namespace lbfs
