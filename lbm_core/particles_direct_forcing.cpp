@@ -393,8 +393,9 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
 // interior loads and the immersion sums in the same order, in the same walk. Every sum adds the
 // same terms in the same order as the vector formulas of the header (each term computed by the
 // same operations, the row-constant ones once per row), so the bits do not depend on how the
-// loop is arranged. Scalars, not Eigen: its 2-wide packets over 3-vectors stored and reloaded
-// overlapping halves on the stack (a store-forwarding stall per node).
+// loop is arranged (one walk, not one per group of sums: 25 % less time). Not Eigen: its 2-wide
+// packets over 3-vectors stored and reloaded overlapping halves on the stack (a store-forwarding
+// stall per node); our own pairs of lanes (V2) hold two sums each.
 void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
 {
   if (prev_.empty())
