@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>    // cross()
 
+#include <emmintrin.h>    // SSE2 streaming stores
 #include <omp.h>
 
 #include <algorithm>
@@ -256,6 +257,7 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
   const std::size_t np = parts_.size();
   const std::size_t nold = old_.size() / std::max<std::size_t>(nblocks_, 1);
   const bool par = n > kOmpMinCells;
+  const bool stream = reinterpret_cast<std::uintptr_t>(P) % 16 == 0;    // slots 16-byte aligned
   const std::size_t maxt = static_cast<std::size_t>(par ? omp_get_max_threads() : 1);
   if (shared_thread_.size() < maxt) shared_thread_.resize(maxt);
   if (outside_thread_.size() < maxt) outside_thread_.resize(maxt);
@@ -353,10 +355,25 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
           if (s == 0) {
             const std::size_t g = g0 + static_cast<std::size_t>(x - xa);
             S[c] = static_cast<std::int32_t>(g + 1);
-            q[0] = 0.0 + w;    // the same additions as onto a cleared cell
-            for (int d = 0; d < 3; ++d) q[1 + d] = 0.0 + w * u[d];
-            q[4] = w;      // this node's own weight and "not shared" until the kernel
-            q[5] = 0.0;    // overwrites them with the moments
+            // A = 0.0 + w, B = 0.0 + w u_p (the same additions as onto a cleared cell), then this
+            // node's own weight and "not shared" until the kernel overwrites them (and the last
+            // two values) with the moments. The whole 64-byte slot in streaming stores: the pool
+            // (90 MB on the N = 2000 job) is far beyond the caches, and a plain store would first
+            // read each line from memory.
+            const double q0 = 0.0 + w, q1 = 0.0 + w * u[0], q2 = 0.0 + w * u[1], q3 = 0.0 + w * u[2];
+            if (stream) {
+              _mm_stream_pd(q, _mm_set_pd(q1, q0));
+              _mm_stream_pd(q + 2, _mm_set_pd(q3, q2));
+              _mm_stream_pd(q + 4, _mm_set_pd(0.0, w));
+              _mm_stream_pd(q + 6, _mm_setzero_pd());
+            } else {
+              q[0] = q0;
+              q[1] = q1;
+              q[2] = q2;
+              q[3] = q3;
+              q[4] = w;
+              q[5] = 0.0;
+            }
           } else {
             const std::size_t ps = static_cast<std::size_t>(s) - 1;
             double *qp = P + 8 * ps;
@@ -372,6 +389,7 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
       });
       out[k] = outside;
     }
+    _mm_sfence();    // the streamed slots are seen by every thread after the region
   }
   stats_.nodes_liquid += nl;
   stats_.nodes_interface += ni;
