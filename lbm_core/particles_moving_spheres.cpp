@@ -368,7 +368,32 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
       }
     }
     halo.exchange(Field::kFlags);
-    for (Block &b : blocks) mark_interface_neighbourhood(b);
+    // Neighbourhood bits: only a cell next to a cell whose type changed can change its bits, and
+    // every such cell (ghosts included) is in the old or the new list of the bodies' cells, so
+    // the interior rows within one row of theirs are re-marked (elsewhere the bits are still
+    // those of the last step's own sweep); at the first voxelisation, every row.
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      Block &b = blocks[bi];
+      if (!conserve) {
+        mark_interface_neighbourhood(b);
+        continue;
+      }
+      std::vector<unsigned char> &act = state_[bi].rows;
+      const Int3 e = b.extent();
+      act.assign(static_cast<std::size_t>(e.y) * e.z, 0);
+      for (const std::vector<SolidCell> *list : {&state_[bi].cells, &state_[bi].next_cells}) {
+        int ly = -2, lz = -2;    // the last row marked (lists are in row order, mostly)
+        for (const SolidCell &c : *list) {
+          if (c.l.y == ly && c.l.z == lz) continue;
+          ly = c.l.y;
+          lz = c.l.z;
+          for (int z = std::max(0, lz - 1); z <= std::min(e.z - 1, lz + 1); ++z)
+            for (int y = std::max(0, ly - 1); y <= std::min(e.y - 1, ly + 1); ++y)
+              act[static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z] = 1;
+        }
+      }
+      mark_interface_neighbourhood(b, act.data());
+    }
     for (Field f : {Field::kFlags, Field::kFill, Field::kMass, Field::kPdf}) halo.exchange(f);
   }
 

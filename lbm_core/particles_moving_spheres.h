@@ -128,6 +128,7 @@ class MovingSpheres : public Coupling {
     // (most cells of a body are inside it, without links: their 400-byte entry is not written).
     std::vector<CellLoad> partial;
     std::vector<int> links;
+    std::vector<unsigned char> rows;    // interior rows to re-mark (revoxelise)
   };
   void revoxelise(Fluid &fluid, bool conserve);
   void compute_loads(Fluid &fluid);
