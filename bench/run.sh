@@ -12,5 +12,8 @@ echo "== lbm_core (bench/lbm): $build/bench/lbm/lbm_bench"
 "$build/bench/lbm/lbm_bench"
 echo "== lbm_core coupled tank (c): $build/bench/lbm/particles_bench (192^3, 2000 spheres, impactor; ~2.5 GB)"
 "$build/bench/lbm/particles_bench" --steps 10
+echo "== the same with float PDF storage (bound: bandwidth / 152 B)"
+"$build/bench/lbm/lbm_bench" --precision float
+"$build/bench/lbm/particles_bench" --steps 10 --precision float
 echo "== pair style (bench/pair)"
 bash "$here/pair/run_bench.sh" "$build" 3000

@@ -60,6 +60,20 @@ bool Block::contains_global(Int3 g) const
   return true;
 }
 
+void Block::set_pdf_precision(PdfPrecision p)
+{
+  if (p == prec_) return;
+  prec_ = p;
+  const std::size_t len = d3q19::kQ * n_ + shift_;
+  if (p == PdfPrecision::kFloat) {
+    std::vector<double, HugePageAllocator<double>>().swap(f_);
+    g_.assign(len, 0.0f);
+  } else {
+    std::vector<float, HugePageAllocator<float>>().swap(g_);
+    f_.assign(len, 0.0);
+  }
+}
+
 void Block::enable_node_force()
 {
   if (node_force.empty()) node_force.assign(3 * n_, 0.0);
@@ -104,7 +118,7 @@ void Block::hold_surface_rows()
 std::vector<std::pair<const char *, std::size_t>> Block::bytes_by_field() const
 {
   auto vb = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
-  return {{"pdf", vb(f_)},
+  return {{"pdf", vb(f_) + vb(g_)},
           {"flags", vb(flags)},
           {"fill", vb(fill)},
           {"mass", vb(mass)},
@@ -132,7 +146,9 @@ void Block::enable_solid_force()
 Block::FieldView Block::view(Field f)
 {
   switch (f) {
-    case Field::kPdf: return {pdf(), d3q19::kQ, sizeof(double)};
+    case Field::kPdf:
+      if (prec_ == PdfPrecision::kFloat) return {pdf_data<float>(), d3q19::kQ, sizeof(float)};
+      return {pdf_data<double>(), d3q19::kQ, sizeof(double)};
     case Field::kFlags: return {flags.data(), 1, sizeof(std::uint16_t)};
     case Field::kFill: return {fill.data(), 1, sizeof(double)};
     case Field::kMass: return {mass.data(), 1, sizeof(double)};

@@ -37,6 +37,18 @@ template <class T> T *HugePageAllocator<T>::allocate(std::size_t n)
   return static_cast<T *>(allocate_huge(n * sizeof(T)));
 }
 
+// How a PDF value is stored: the identity for double; for float the departure from the lattice
+// weight (f_i - w_i), rounded to float, read back as w_i + that.
+template <class S> struct PdfCodec;
+template <> struct PdfCodec<double> {
+  static double load(double v, int) { return v; }
+  static double store(double v, int) { return v; }
+};
+template <> struct PdfCodec<float> {
+  static double load(float v, int i) { return d3q19::kW[i] + static_cast<double>(v); }
+  static float store(double v, int i) { return static_cast<float>(v - d3q19::kW[i]); }
+};
+
 class Block {
  public:
   // offset: global index of the first interior cell; extent: interior cells per axis.
@@ -85,14 +97,55 @@ class Block {
   // order pdf_ascending() gives, plane after plane; any other reader of both grids would see the
   // current state being overwritten (nothing else reads pdf_next()). Memory: one grid plus two
   // planes per component (ncells() includes them at the end of each component).
-  double *pdf() { return f_.data() + cur_; }
-  const double *pdf() const { return f_.data() + cur_; }
-  double *pdf_next() { return f_.data() + (shift_ - cur_); }
+  //
+  // Storage precision (set_pdf_precision, before the fluid is initialised): double holds f_i;
+  // float holds f_i - w_i, the departure from rest at unit density, so that the 24 bits of a
+  // float resolve the flow and not the weights' own digits (PdfCodec below). Raw arrays:
+  // pdf_data<S>() with S the storage type; everything outside the kernels reads and writes
+  // single values through f(i, n) and set_f(i, n, v), in double either way.
+  PdfPrecision pdf_precision() const { return prec_; }
+  void set_pdf_precision(PdfPrecision p);    // reallocates: values undefined until initialised
+  template <class S> S *pdf_data() { return store<S>() + cur_; }
+  template <class S> const S *pdf_data() const { return const_cast<Block *>(this)->store<S>() + cur_; }
+  template <class S> S *pdf_next_data() { return store<S>() + (shift_ - cur_); }
+  // Double storage only (tests, the in-place pair kernel): nullptr when the storage is float.
+  double *pdf() { return prec_ == PdfPrecision::kDouble ? pdf_data<double>() : nullptr; }
+  const double *pdf() const { return prec_ == PdfPrecision::kDouble ? pdf_data<double>() : nullptr; }
   bool pdf_ascending() const { return cur_ != 0; }    // planes z = 0, 1, ... when writing pdf_next()
   std::size_t pdf_shift() const { return shift_; }
   void swap_pdf() { cur_ = shift_ - cur_; }
-  double &f(int i, std::size_t n) { return f_[i * n_ + n + cur_]; }
-  double f(int i, std::size_t n) const { return f_[i * n_ + n + cur_]; }
+  double f(int i, std::size_t n) const
+  {
+    const std::size_t k = i * n_ + n + cur_;
+    return prec_ == PdfPrecision::kDouble ? f_[k] : PdfCodec<float>::load(g_[k], i);
+  }
+  void set_f(int i, std::size_t n, double v)
+  {
+    const std::size_t k = i * n_ + n + cur_;
+    if (prec_ == PdfPrecision::kDouble)
+      f_[k] = v;
+    else
+      g_[k] = PdfCodec<float>::store(v, i);
+  }
+  // b.f(i, n) = v and b.f(i, n) += v on a mutable block (reads convert to double).
+  class PdfRef {
+   public:
+    PdfRef(Block &b, int i, std::size_t n) : b_(b), i_(i), n_(n) {}
+    operator double() const { return static_cast<const Block &>(b_).f(i_, n_); }
+    PdfRef &operator=(double v)
+    {
+      b_.set_f(i_, n_, v);
+      return *this;
+    }
+    PdfRef &operator=(const PdfRef &o) { return *this = static_cast<double>(o); }
+    PdfRef &operator+=(double v) { return *this = static_cast<double>(*this) + v; }
+
+   private:
+    Block &b_;
+    int i_;
+    std::size_t n_;
+  };
+  PdfRef f(int i, std::size_t n) { return PdfRef(*this, i, n); }
 
   std::vector<std::uint16_t> flags;    // low byte CellType, high byte state bits
   std::vector<double> fill;            // phi (1 in liquid, 0 in gas)
@@ -171,9 +224,15 @@ class Block {
   int sx_, sy_, sz_;
   std::size_t n_;
   std::ptrdiff_t nb_[d3q19::kQ];
-  std::vector<double, HugePageAllocator<double>> f_;
+  template <class S> S *store();
+  std::vector<double, HugePageAllocator<double>> f_;    // double storage, or
+  std::vector<float, HugePageAllocator<float>> g_;      // float storage (the other is empty)
+  PdfPrecision prec_ = PdfPrecision::kDouble;
   std::size_t shift_ = 0;    // two planes
   std::size_t cur_ = 0;      // 0 or shift_
 };
+
+template <> inline double *Block::store<double>() { return f_.data(); }
+template <> inline float *Block::store<float>() { return g_.data(); }
 
 }    // namespace lbfs

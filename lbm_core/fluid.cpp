@@ -35,7 +35,10 @@ Fluid::Fluid(const DomainSpec &domain, const FluidParams &params, std::unique_pt
                   std::to_string(d) + ")");
   }
   if (!halo_) throw Error("lbfs::Fluid: no halo exchange given");
-  for (Block &b : blocks()) set_wall_ghosts(b);
+  for (Block &b : blocks()) {
+    b.set_pdf_precision(params_.precision);
+    set_wall_ghosts(b);
+  }
 }
 
 std::unique_ptr<Fluid> Fluid::make_local(const DomainSpec &domain, const FluidParams &params, Int3 parts)

@@ -36,6 +36,9 @@ struct FluidParams {
   double rho0 = 1.0;                   // reference liquid density
   double rho_gas = 1.0;                // atmosphere density for gas-side reconstruction
   double max_velocity = 0.25;          // |u| above this stops the run (Mach ~ 0.43)
+  // PDF storage (Block::set_pdf_precision). Float halves the PDFs' memory and traffic; it stores
+  // f_i - w_i, so it resolves departures from unit density (rho0 far from 1 loses digits).
+  PdfPrecision precision = PdfPrecision::kDouble;
   void validate() const;               // throws lbfs::Error naming the bad parameter
   double viscosity() const { return (tau - 0.5) / 3.0; }
   double gravity_weight(bool interface, double fill) const

@@ -196,8 +196,6 @@ void FreeSurfaceStepper::resolve_conflicts(Block &b)
 // Writes flags (kNewFromLiquid) and the PDFs of kNewFromGas cells.
 void FreeSurfaceStepper::close_layer(Block &b)
 {
-  const std::size_t n = b.ncells();
-  double *f = b.pdf();
   // Changes only liquid cells next to an emptying cell and kNewFromGas cells themselves.
   for_interior_near(b, static_cast<std::uint16_t>(state::kToGas | state::kNewFromGas), [&](std::size_t c) {
     const std::uint16_t fl = b.flags[c];
@@ -229,8 +227,8 @@ void FreeSurfaceStepper::close_layer(Block &b)
     const FluidParams &fp = fluid_.params();
     const double wf = 0.5 * fp.rho0 * fp.gravity_weight(true, 0.0);
     for (int i = 0; i < kQ; ++i)
-      f[i * n + c] = feq(i, rho, u[0], u[1], u[2]) +
-                     3.0 * kW[i] * wf * (kCx[i] * fp.gravity[0] + kCy[i] * fp.gravity[1] + kCz[i] * fp.gravity[2]);
+      b.set_f(i, c, feq(i, rho, u[0], u[1], u[2]) +
+                        3.0 * kW[i] * wf * (kCx[i] * fp.gravity[0] + kCy[i] * fp.gravity[1] + kCz[i] * fp.gravity[2]));
     b.macro.ref(0, c) = rho;
     for (int d = 0; d < 3; ++d) b.macro.ref(d + 1, c) = u[d];
   });
@@ -288,8 +286,7 @@ void FreeSurfaceStepper::gather_excess(Block &b, const unsigned char *act)
 // Stage 6b. Applies the conversions. Reads flags, excess (gathered), macro; writes flags, mass.
 long long FreeSurfaceStepper::apply_conversions(Block &b, const unsigned char *act)
 {
-  const std::size_t n = b.ncells();
-  const double *f = b.pdf();
+  const Block &cb = b;
   return sum_interior<long long>(b, act, [&](std::size_t c, long long &conv) {
     const std::uint16_t fl = b.flags[c];
     const std::uint8_t t = fl & 0xFF;
@@ -307,7 +304,7 @@ long long FreeSurfaceStepper::apply_conversions(Block &b, const unsigned char *a
       b.mass[c] = b.excess.get(0, c);
     } else if (fl & state::kNewFromLiquid) {
       double rho = 0.0;
-      for (int i = 0; i < kQ; ++i) rho += f[i * n + c];
+      for (int i = 0; i < kQ; ++i) rho += cb.f(i, c);
       b.flags[c] = kInterface;
       b.mass[c] = rho + b.excess.get(0, c);
       b.macro.ref(0, c) = rho;

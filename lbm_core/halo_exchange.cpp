@@ -123,6 +123,9 @@ void HaloExchange::pack(Block &b, Field f, const Region &r, std::vector<unsigned
   else if (v.elem_size == sizeof(double))
     pack_typed(static_cast<const double *>(v.data), b.ncells(), v.ncomp, b, r,
                reinterpret_cast<double *>(buf.data()));
+  else if (v.elem_size == sizeof(float))    // float PDFs
+    pack_typed(static_cast<const float *>(v.data), b.ncells(), v.ncomp, b, r,
+               reinterpret_cast<float *>(buf.data()));
   else
     pack_typed(static_cast<const std::uint16_t *>(v.data), b.ncells(), v.ncomp, b, r,
                reinterpret_cast<std::uint16_t *>(buf.data()));
@@ -138,6 +141,9 @@ void HaloExchange::unpack(Block &b, Field f, const Region &r, const std::vector<
   else if (v.elem_size == sizeof(double))
     unpack_typed(static_cast<double *>(v.data), b.ncells(), v.ncomp, b, r,
                  reinterpret_cast<const double *>(buf.data()), add);
+  else if (v.elem_size == sizeof(float))
+    unpack_typed(static_cast<float *>(v.data), b.ncells(), v.ncomp, b, r,
+                 reinterpret_cast<const float *>(buf.data()), add);
   else
     unpack_typed(static_cast<std::uint16_t *>(v.data), b.ncells(), v.ncomp, b, r,
                  reinterpret_cast<const std::uint16_t *>(buf.data()), add);
@@ -229,6 +235,9 @@ void LocalHaloExchange::exchange_direct(Field f, bool streamed_only)
         if (vs.elem_size == sizeof(double))
           copy_region(static_cast<const double *>(vs.data), bs.ncells(), bs, rs,
                       static_cast<double *>(vd.data), bd.ncells(), bd, rd, comps, nc);
+        else if (vs.elem_size == sizeof(float))
+          copy_region(static_cast<const float *>(vs.data), bs.ncells(), bs, rs,
+                      static_cast<float *>(vd.data), bd.ncells(), bd, rd, comps, nc);
         else
           copy_region(static_cast<const std::uint16_t *>(vs.data), bs.ncells(), bs, rs,
                       static_cast<std::uint16_t *>(vd.data), bd.ncells(), bd, rd, comps, nc);

@@ -13,14 +13,30 @@ namespace LBFS_SIMD_NS {
 
 namespace {
 
+// Float storage (Block::pdf_precision): kW8 departures f_i - w_i, converted to and from V.
+typedef float VF __attribute__((vector_size(kW8 * sizeof(float))));
+inline void stream_store(float *p, const VF &v)
+{
+#if LBFS_SIMD_LEVEL >= 2
+  _mm256_stream_ps(p, reinterpret_cast<const __m256 &>(v));
+#elif LBFS_SIMD_LEVEL >= 1
+  _mm_stream_ps(p, reinterpret_cast<const __m128 &>(v));
+#else
+  __builtin_memcpy(p, &v, sizeof(VF));    // 8 bytes: no streaming store of that width
+#endif
+}
+
 // A span of cells whose 3x3x3 neighbourhoods are all plain liquid: no branches per link.
-template <bool kNodeForce, bool kDF>
-void fast_row(const Block &b, const double *a, double *out, std::size_t base, int nx,
+// S: the PDF storage type (double, or float departures from the weights).
+template <class S, bool kNodeForce, bool kDF>
+void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
               const KernelParams &p, const double *nf, double &mass, double &umax2)
 {
+  constexpr bool kFloat = std::is_same_v<S, float>;
+  using VS = std::conditional_t<kFloat, VF, V>;    // one vector of stored values
   const std::size_t n = b.ncells();
-  const double *src[kQ];
-  double *dst[kQ];
+  const S *src[kQ];
+  S *dst[kQ];
   for (int i = 0; i < kQ; ++i) {
     src[i] = a + i * n + base - b.neighbour_offset(i);
     dst[i] = out + i * n + base;
@@ -40,9 +56,9 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   // first runs a partial vector up to the boundary: the rest of the row then stores full,
   // aligned lines with streaming stores instead of unaligned stores that split every line.
   // Lanes are independent, so the split does not change any cell's result.
-  const std::size_t mis = (reinterpret_cast<std::uintptr_t>(dst[0]) / sizeof(double)) % kW8;
+  const std::size_t mis = (reinterpret_cast<std::uintptr_t>(dst[0]) / sizeof(S)) % kW8;
   const int head = mis ? std::min<int>(nx, static_cast<int>(kW8 - mis)) : 0;
-  const bool aligned = (reinterpret_cast<std::uintptr_t>(dst[0] + head) % sizeof(V)) == 0;
+  const bool aligned = (reinterpret_cast<std::uintptr_t>(dst[0] + head) % sizeof(VS)) == 0;
   V vm = V{} + 0.0, vum = V{} + 0.0;
   for (int x0 = 0; x0 < nx;) {
     const int len = x0 == 0 && head ? head : std::min(kW8, nx - x0);
@@ -55,12 +71,24 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
 #pragma GCC unroll 19
     for (int i = 0; i < kQ; ++i) __builtin_prefetch(src[i] + x0 + 96, 0, 3);
     if (len == kW8) {
+      if constexpr (kFloat) {
 #pragma GCC unroll 19
-      for (int i = 0; i < kQ; ++i) __builtin_memcpy(&f[i], src[i] + x0, sizeof(V));
+        for (int i = 0; i < kQ; ++i) {
+          VF t;
+          __builtin_memcpy(&t, src[i] + x0, sizeof(VF));
+          f[i] = __builtin_convertvector(t, V) + kW[i];
+        }
+      } else {
+#pragma GCC unroll 19
+        for (int i = 0; i < kQ; ++i) __builtin_memcpy(&f[i], src[i] + x0, sizeof(V));
+      }
     } else {
       for (int i = 0; i < kQ; ++i) {
         f[i] = V{} + kW[i];    // padding lanes: fluid at rest, rho = 1 (no division by 0)
-        load_lanes(f[i], src[i] + x0, len);
+        if constexpr (kFloat)
+          for (int l = 0; l < len; ++l) f[i][l] = PdfCodec<float>::load(src[i][x0 + l], i);
+        else
+          load_lanes(f[i], src[i] + x0, len);
       }
     }
     V rho, jx, jy, jz;
@@ -93,18 +121,35 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
       }
     }
     const V u2 = collide_lanes(f, rho, jx, jy, jz, fx, fy, fz, p);
-    if (len == kW8) {
-      if (aligned) {
-#pragma GCC unroll 19
-        for (int i = 0; i < kQ; ++i) stream_store(dst[i] + x0, f[i]);
+    // What is stored: f itself, or the rounded departures with the rest population taking the
+    // others' rounding (store_cell's rule), each vector written as soon as it is known.
+    auto put_all = [&](auto &&put) {
+      if constexpr (kFloat) {
+        V r = f[0] - kW[0];
+#pragma GCC unroll 18
+        for (int i = 1; i < kQ; ++i) {
+          const V d = f[i] - kW[i];
+          const VF v = __builtin_convertvector(d, VF);
+          put(i, v);
+          r += d - __builtin_convertvector(v, V);
+        }
+        put(0, __builtin_convertvector(r, VF));
       } else {
 #pragma GCC unroll 19
-        for (int i = 0; i < kQ; ++i) __builtin_memcpy(dst[i] + x0, &f[i], sizeof(V));
+        for (int i = 0; i < kQ; ++i) put(i, f[i]);
       }
+    };
+    if (len == kW8) {
+      if (aligned)
+        put_all([&](int i, const VS &v) { stream_store(dst[i] + x0, v); });
+      else
+        put_all([&](int i, const VS &v) { __builtin_memcpy(dst[i] + x0, &v, sizeof(VS)); });
       vm += rho;
       vum = u2 > vum ? u2 : vum;
     } else {
-      for (int i = 0; i < kQ; ++i) store_lanes(dst[i] + x0, f[i], len);
+      put_all([&](int i, const VS &v) {
+        for (int l = 0; l < len; ++l) dst[i][x0 + l] = v[l];
+      });
       for (int l = 0; l < len; ++l) {
         m += rho[l];
         um = std::max(um, u2[l]);
@@ -123,15 +168,13 @@ void fast_row(const Block &b, const double *a, double *out, std::size_t base, in
   umax2 = std::max(umax2, um);
 }
 
-}    // namespace
-
-KernelStats stream_collide(Block &b, const KernelParams &p)
+template <class S> KernelStats stream_collide_t(Block &b, const KernelParams &p)
 {
   const Int3 e = b.extent();
   const Int3 se = b.stride_extent();
-  double *pa = b.pdf();
-  const double *a = pa;
-  double *out = b.pdf_next();
+  S *pa = b.pdf_data<S>();
+  const S *a = pa;
+  S *out = b.pdf_next_data<S>();
   // Face forces of the wall links, per row (summed in row order after the loop, so they do not
   // depend on the number of threads).
   static thread_local std::vector<double> row_ff;
@@ -237,13 +280,13 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
         double m = 0.0, u2 = 0.0;
         if (df) {
           if (nf)
-            fast_row<true, true>(b, a, out, base + x0, len, p, nf, m, u2);
+            fast_row<S, true, true>(b, a, out, base + x0, len, p, nf, m, u2);
           else
-            fast_row<false, true>(b, a, out, base + x0, len, p, nullptr, m, u2);
+            fast_row<S, false, true>(b, a, out, base + x0, len, p, nullptr, m, u2);
         } else if (nf) {
-          fast_row<true, false>(b, a, out, base + x0, len, p, nf, m, u2);
+          fast_row<S, true, false>(b, a, out, base + x0, len, p, nf, m, u2);
         } else {
-          fast_row<false, false>(b, a, out, base + x0, len, p, nullptr, m, u2);
+          fast_row<S, false, false>(b, a, out, base + x0, len, p, nullptr, m, u2);
         }
         rs.lm += m;
         rs.um = std::max(rs.um, u2);
@@ -307,6 +350,13 @@ KernelStats stream_collide(Block &b, const KernelParams &p)
   total.non_finite = total.non_finite || !std::isfinite(total.liquid_mass) ||
                      !std::isfinite(total.interface_mass);
   return total;
+}
+
+}    // namespace
+
+KernelStats stream_collide(Block &b, const KernelParams &p)
+{
+  return b.pdf_precision() == PdfPrecision::kFloat ? stream_collide_t<float>(b, p) : stream_collide_t<double>(b, p);
 }
 
 void mark_interface_neighbourhood(Block &b, const unsigned char *active_rows)

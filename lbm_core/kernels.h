@@ -43,7 +43,8 @@ KernelStats stream_collide(Block &b, const KernelParams &p);
 
 // Two time steps in place on the current grid (no second grid, 19 streams per sweep instead of
 // 38), for the case pair_step_applies() accepts: one block, periodic in every
-// direction, every interior cell liquid, no node force, direct forcing or moving solids. The
+// direction, every interior cell liquid, no node force, direct forcing or moving solids, double
+// storage. The
 // result equals two calls of stream_collide (each followed by a PDF exchange) bit for bit; the
 // grid holds the standard post-collision state afterwards, and the ghosts are unspecified (exchange
 // before anything reads them). Returns the second step's stats, *first (optional) the first's.

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -157,16 +158,46 @@ inline bool is_box_wall_type(std::uint8_t t) { return t == kNoSlipWall || t == k
 
 }    // namespace
 
-// kernels_links.cpp
+// PDF values of the array a (storage type S: Block::pdf_data) in double, by direction i and cell c.
+template <class S> inline double load_pdf(const S *a, std::size_t n, int i, std::size_t c)
+{
+  return PdfCodec<S>::load(a[i * n + c], i);
+}
+template <class S> inline void store_pdf(S *a, std::size_t n, int i, std::size_t c, double v)
+{
+  a[i * n + c] = PdfCodec<S>::store(v, i);
+}
+// The post-collision values f of cell c into the array out. Float storage rounds each departure
+// f_i - w_i; the rest population takes the rounding of the other 18 (fast_row does the same per
+// lane), so that the stored values still sum to the cell's density up to the rounding of that
+// one value: collide() closes the balance the same way in double.
+template <class S> inline void store_cell(S *out, std::size_t n, std::size_t c, const double f[kQ])
+{
+  if constexpr (std::is_same_v<S, double>) {
+    for (int i = 0; i < kQ; ++i) out[i * n + c] = f[i];
+  } else {
+    double r = f[0] - kW[0];
+    for (int i = 1; i < kQ; ++i) {
+      const double d = f[i] - kW[i];
+      const S v = static_cast<S>(d);
+      out[i * n + c] = v;
+      r += d - static_cast<double>(v);
+    }
+    out[c] = static_cast<S>(r);
+  }
+}
+
+// kernels_links.cpp (instantiated for S = double and float)
 // Lists every link from a box-wall ghost cell into the block (Block::wall_links).
 void build_wall_links(Block &b);
 // Prefills the box-wall ghost slots that the fluid cells of row ri pull from; adds the links'
 // momentum to ff (this row's face forces). Returns whether the row has any such link.
-bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &p, double ff[18]);
+template <class S> bool prefill_row_walls(Block &b, S *a, std::size_t ri, const KernelParams &p, double ff[18]);
 // Stream-collide of one liquid or interface cell c (local lx, ly, lz) whose neighbours are of
 // any kind, link by link.
-void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx, int ly, int lz,
-                  const KernelParams &p, KernelStats &st);
+template <class S>
+void general_cell(Block &b, const S *a, S *out, std::size_t c, int lx, int ly, int lz, const KernelParams &p,
+                  KernelStats &st);
 
 // kernels_pair.cpp
 bool pair_step_applies(const Block &b);

@@ -90,8 +90,9 @@ struct WallLink {
   bool mirrored = false;    // free slip: f came from fluid cell `mirror` through the mirror
   std::size_t mirror = 0;
 };
-inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, int lx, int ly, int lz,
-                              int i, std::uint8_t ts, int outside, const int gs[3])
+template <class S>
+inline WallLink box_wall_link(const Block &b, const S *a, std::size_t c, int lx, int ly, int lz, int i,
+                              std::uint8_t ts, int outside, const int gs[3])
 {
   const std::size_t n = b.ncells();
   WallLink w;
@@ -101,14 +102,14 @@ inline WallLink box_wall_link(const Block &b, const double *a, std::size_t c, in
     free_slip_mirror(b.domain(), outside, gs, i, &im, m);
     const std::size_t sm = b.index(lx + m[0], ly + m[1], lz + m[2]);
     if (is_fluid(b.type(sm))) {
-      w.f = a[im * n + sm];
+      w.f = load_pdf(a, n, im, sm);
       w.mirrored = true;
       w.mirror = sm;
       return w;
     }
     // Mirror source not fluid (corner with a no-slip face): fall back to bounce-back.
   }
-  w.f = a[opposite(i) * n + c];    // what left c towards the wall comes back
+  w.f = load_pdf(a, n, opposite(i), c);    // what left c towards the wall comes back
   return w;
 }
 
@@ -188,7 +189,7 @@ void build_wall_links(Block &b)
 // liquid; doing it row by row inside the kernel's loop is race-free and finds the row's PDFs
 // in cache. Reads: pdf of the row's cells and of mirror cells, flags. Writes: wall-ghost slots.
 // Returns whether any link was found.
-bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &p, double ff[18])
+template <class S> bool prefill_row_walls(Block &b, S *a, std::size_t ri, const KernelParams &p, double ff[18])
 {
   const std::size_t n = b.ncells();
   const std::uint32_t lo = b.wall_link_rows[ri], hi = b.wall_link_rows[ri + 1];
@@ -202,18 +203,18 @@ bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &
     if (r.ts == kFreeSlipWall && is_fluid(b.type(r.sm))) {
       // Free slip: f arrives from the mirror cell in direction im; the wall takes the gauge
       // momentum g (c_im - c_i), ambient removed.
-      f = a[r.im * n + r.sm];
+      f = load_pdf(a, n, r.im, r.sm);
       const double g = f - kW[i] * p.rho_gas;
       mom[0] = g * (kCx[r.im] - cin[0]);
       mom[1] = g * (kCy[r.im] - cin[1]);
       mom[2] = g * (kCz[r.im] - cin[2]);
     } else {
-      const double out_pop = a[r.io * n + r.c];
+      const double out_pop = load_pdf(a, n, r.io, r.c);
       f = out_pop;
       const double g = bounce_back_gauge(i, out_pop, f, p.rho_gas);
       for (int d = 0; d < 3; ++d) mom[d] = g * cin[d];
     }
-    a[i * n + r.s] = f;
+    store_pdf(a, n, i, r.s, f);
     for (int d = 0; d < 3; ++d) ff[r.face[d]] += mom[d];
     any = true;
   }
@@ -221,8 +222,9 @@ bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &
 }
 
 // General cell: any mix of neighbour kinds.
-void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx, int ly, int lz,
-                  const KernelParams &p, KernelStats &st)
+template <class S>
+void general_cell(Block &b, const S *a, S *out, std::size_t c, int lx, int ly, int lz, const KernelParams &p,
+                  KernelStats &st)
 {
   const std::size_t n = b.ncells();
   const std::uint16_t fl = b.flags[c];
@@ -237,7 +239,7 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     if (have_old) return;
     double r = 0.0, j[3] = {0, 0, 0};
     for (int i = 0; i < kQ; ++i) {
-      const double v = a[i * n + c];
+      const double v = load_pdf(a, n, i, c);
       r += v;
       j[0] += kCx[i] * v;
       j[1] += kCy[i] * v;
@@ -251,15 +253,15 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   const double phi = b.fill[c];
   double f[kQ];
   double dm = 0.0;
-  f[0] = a[c];
+  f[0] = load_pdf(a, n, 0, c);
   for (int i = 1; i < kQ; ++i) {
     const int io = opposite(i);
     const std::size_t s = c - b.neighbour_offset(i);
     const std::uint16_t fs = b.flags[s];
     const std::uint8_t ts = static_cast<std::uint8_t>(fs & 0xFF);
-    const double out_pop = a[io * n + c];    // leaves x towards s
+    const double out_pop = load_pdf(a, n, io, c);    // leaves x towards s
     if (ts == kLiquid || ts == kInterface) {
-      f[i] = a[i * n + s];
+      f[i] = load_pdf(a, n, i, s);
       if (iface) {
         if (ts == kLiquid)
           dm += f[i] - out_pop;
@@ -344,7 +346,7 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,
                uz = (j[2] + 0.5 * F[2]) * inv;
   collide(f, rho, ux, uy, uz, F[0], F[1], F[2], p.omega_plus, p.omega_minus);
-  for (int i = 0; i < kQ; ++i) out[i * n + c] = f[i];
+  store_cell(out, n, c, f);
   const double u2 = ux * ux + uy * uy + uz * uz;
   st.umax2 = std::max(st.umax2, u2);
   if (!std::isfinite(rho) || !std::isfinite(u2) || !(rho > 0.0)) st.non_finite = true;
@@ -362,6 +364,13 @@ void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx,
     st.liquid_mass += rho;
   }
 }
+
+template bool prefill_row_walls<double>(Block &, double *, std::size_t, const KernelParams &, double[18]);
+template bool prefill_row_walls<float>(Block &, float *, std::size_t, const KernelParams &, double[18]);
+template void general_cell<double>(Block &, const double *, double *, std::size_t, int, int, int,
+                                   const KernelParams &, KernelStats &);
+template void general_cell<float>(Block &, const float *, float *, std::size_t, int, int, int,
+                                  const KernelParams &, KernelStats &);
 
 }    // namespace LBFS_SIMD_NS
 }    // namespace lbfs

@@ -97,6 +97,7 @@ bool pair_step_applies(const Block &b)
   for (int d = 0; d < 3; ++d)
     if (!dom.periodic(d) || b.extent()[d] != dom.size[d]) return false;    // one periodic block
   if (!b.node_force.empty() || !b.df_slot.empty() || b.solid_velocity.enabled()) return false;
+  if (b.pdf_precision() != PdfPrecision::kDouble) return false;    // the in-place scheme is double only
   const Int3 e = b.extent();
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)

@@ -187,6 +187,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
   // set to gas for now ("pending": owner >= 0, next < 0).
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block &b = blocks[bi];
+    const Block &fb = b;    // PDF reads through the const accessor (the storage type is the block's)
     BlockState &s = state_[bi];
     for (std::size_t c : s.cells) s.next.set(0, c, -1);    // clear the interior marks of solid_cells()
     voxelise_block(b, s);
@@ -199,7 +200,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         if (interior) {
           double m = 0.0;
           if (t == kLiquid)
-            for (int i = 0; i < kQ; ++i) m += b.f(i, c);
+            for (int i = 0; i < kQ; ++i) m += fb.f(i, c);
           else if (t == kInterface)
             m = b.mass[c];
           stats_.covered_mass += m;
@@ -209,7 +210,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
           if (conserve && is_fluid(t)) {
             double rho = 0.0, j[3] = {0.0, 0.0, 0.0};
             for (int i = 0; i < kQ; ++i) {
-              const double fi = b.f(i, c);
+              const double fi = fb.f(i, c);
               rho += fi;
               j[0] += fi * kCx[i];
               j[1] += fi * kCy[i];
@@ -272,6 +273,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
     // liquid; PDFs f^eq(mean rho of the old fluid neighbours, body velocity); mass from the pool.
     for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
       Block &b = blocks[bi];
+      const Block &fb = b;
       BlockState &s = state_[bi];
       for (std::size_t c : candidates[bi]) {
         bool gas_nb = false;
@@ -285,7 +287,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
           if (is_fluid(t) && !pending(s, nb)) {
             double r = 0.0, j[3] = {0.0, 0.0, 0.0};
             for (int q = 0; q < kQ; ++q) {
-              const double fq = b.f(q, nb);
+              const double fq = fb.f(q, nb);
               r += fq;
               j[0] += fq * kCx[q];
               j[1] += fq * kCy[q];
@@ -293,7 +295,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
             }
             rho += r;
             if (opt_.refill_nonequilibrium && r > 0.0)
-              for (int q = 0; q < kQ; ++q) fneq[q] += b.f(q, nb) - feq(q, r, j[0] / r, j[1] / r, j[2] / r);
+              for (int q = 0; q < kQ; ++q) fneq[q] += fb.f(q, nb) - feq(q, r, j[0] / r, j[1] / r, j[2] / r);
             ++cnt;
           }
         }
@@ -303,7 +305,7 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         double m = 0.0;
         for (int i = 0; i < kQ; ++i) {
           b.f(i, c) = feq(i, rho, u[0], u[1], u[2]) + (cnt > 0 ? fneq[i] / cnt : 0.0);
-          m += b.f(i, c);
+          m += fb.f(i, c);
         }
         b.macro.at(0, c) = m;
         for (int d = 0; d < 3; ++d) b.macro.at(d + 1, c) = u[d];
@@ -311,9 +313,9 @@ void MovingSpheres::revoxelise(Fluid &fluid, bool conserve)
         // from the body.
         double j[3] = {0.0, 0.0, 0.0};
         for (int i = 0; i < kQ; ++i) {
-          j[0] += b.f(i, c) * kCx[i];
-          j[1] += b.f(i, c) * kCy[i];
-          j[2] += b.f(i, c) * kCz[i];
+          j[0] += fb.f(i, c) * kCx[i];
+          j[1] += fb.f(i, c) * kCy[i];
+          j[2] += fb.f(i, c) * kCz[i];
         }
         if (conserve)
           add_exchange(b, c, s.owner.get(0, c), j, gas_nb ? -opt_.uncovered_interface_fill : -1.0);
@@ -384,8 +386,6 @@ void MovingSpheres::compute_loads(Fluid &fluid)
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const Block &b = blocks[bi];
     BlockState &s = state_[bi];
-    const std::size_t n = b.ncells();
-    const double *a = b.pdf();
     const DomainSpec &dom = b.domain();
     const Int3 o = b.offset();
     const long long ncell = static_cast<long long>(s.cells.size());
@@ -408,9 +408,9 @@ void MovingSpheres::compute_loads(Fluid &fluid)
         const std::uint8_t t = b.type(c);
         if (!is_fluid(t)) continue;
         const int io = opposite(i);
-        const double out_pop = a[io * n + c];
+        const double out_pop = b.f(io, c);
         double rho = 0.0;
-        for (int q = 0; q < kQ; ++q) rho += a[q * n + c];
+        for (int q = 0; q < kQ; ++q) rho += b.f(q, c);
         const double uw_dot = kCx[i] * us[0] + kCy[i] * us[1] + kCz[i] * us[2];
         const double ladd_term = d3q19::ladd_term(i, rho, uw_dot);
         const double f_in = out_pop + ladd_term;

@@ -45,6 +45,9 @@ constexpr std::uint16_t kNewFromLiquid = 0x2000;
 constexpr std::uint16_t kAll = 0xFF00;
 }    // namespace state
 
+// Storage type of the PDFs (Block::set_pdf_precision): double, or float holding f_i - w_i.
+enum class PdfPrecision : std::uint8_t { kDouble, kFloat };
+
 enum class FaceType { kPeriodic, kNoSlip, kFreeSlip };
 
 // Box faces in the order -x, +x, -y, +y, -z, +z.
@@ -58,7 +61,7 @@ struct DomainSpec {
 
 // Per-cell fields that the halo exchange knows how to move.
 enum class Field {
-  kPdf,           // the current PDF grid (19 doubles)
+  kPdf,           // the current PDF grid (19 values, double or float: Block::pdf_precision)
   kFlags,         // uint16 flag word
   kFill,          // fill level phi
   kMass,          // interface mass m

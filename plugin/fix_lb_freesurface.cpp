@@ -197,6 +197,17 @@ FixLBFSFreeSurface::FixLBFSFreeSurface(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "Illegal fix lb/freesurface command: collision {} (allowed: bgk, trt)",
                    m);
       iarg += 2;
+    } else if (kw == "precision") {
+      need(iarg, 1, "precision", "double or float");
+      const std::string m = arg[iarg + 1];
+      if (m == "double")
+        float_pdfs_ = false;
+      else if (m == "float")
+        float_pdfs_ = true;
+      else
+        error->all(FLERR, "Illegal fix lb/freesurface command: precision {} (allowed: double, float)",
+                   m);
+      iarg += 2;
     } else if (kw == "vtk") {
       need(iarg, 2, "vtk", "N (steps, >= 0) and a file prefix");
       vtk_every_ = integer_at_least("vtk", arg[iarg + 1], 0, "vtk N");

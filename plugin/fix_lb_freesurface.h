@@ -83,6 +83,7 @@ class FixLBFSFreeSurface : public Fix {
   std::string coupled_group_, bb_group_;
   int coupled_bit_ = 0, bb_bit_ = 0;
   int collision_ = 1; // 0 bgk, 1 trt
+  bool float_pdfs_ = false;    // precision float: PDFs stored as float departures from w_i
   int vtk_every_ = 0;
   std::string vtk_prefix_;
   int substeps_ = 1;    // LB steps per MD step

@@ -99,6 +99,7 @@ void FixLBFSFreeSurface::build_lattice()
   dt_lb_built_ = dt_lb_;
   m.params.tau = tau_;
   m.params.collision = collision_ == 0 ? lbfs::Collision::kBgk : lbfs::Collision::kTrt;
+  m.params.precision = float_pdfs_ ? lbfs::PdfPrecision::kFloat : lbfs::PdfPrecision::kDouble;
   m.params.gravity = g_lat_;
   m.params.rho0 = 1.0;
   m.params.rho_gas = rho_gas_;
@@ -322,7 +323,7 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
         "fix lb/freesurface {}: lattice {} x {} x {} cells on {} x {} x {} procs\n"
         "  dx = {:.6g}, dt_LB = {:.6g} ({} LB step(s) per MD step, {} MD step(s) per LB step), "
         "density = {:.6g}\n"
-        "  lattice nu = {:.6g}, tau = {:.6g} ({}), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
+        "  lattice nu = {:.6g}, tau = {:.6g} ({}, {} PDFs), g_lattice = ({:.6g}, {:.6g}, {:.6g})\n"
         "  dynamic viscosity = {:.6g}, atmosphere density (lattice) = {:.6g}\n"
         "  fastest body: lattice speed {:.4g}, Mach {:.4g}\n"
         "  hydrostatic density range 3 g_lb H_lb = {:.4g} (H_lb = {:.6g} cells of liquid "
@@ -330,7 +331,7 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
         "  estimated body speed from rest: lattice speed {:.4g}, Mach {:.4g} ({})\n",
         id, nglobal_[0], nglobal_[1], nglobal_[2], comm->procgrid[0], comm->procgrid[1],
         comm->procgrid[2], dx_, dt_lb_, substeps_, md_substeps_, rho_f_, nu_lat_, tau_,
-        collision_ == 0 ? "bgk" : "trt", g_lat_[0], g_lat_[1], g_lat_[2], mu_, rho_gas_, body,
+        collision_ == 0 ? "bgk" : "trt", float_pdfs_ ? "float" : "double", g_lat_[0], g_lat_[1], g_lat_[2], mu_, rho_gas_, body,
         body * std::sqrt(3.0), drho, depth, est[0], est[0] * std::sqrt(3.0),
         !(coupled_bit_ | bb_bit_) ? "no coupled body"
         : est[1] > 0.0            ? "Stokes settling speed F/(6 pi mu R)"

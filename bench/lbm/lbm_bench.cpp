@@ -1,7 +1,8 @@
 // lbm_core benchmark: STREAM triad bandwidth, then MLUPS of
 //  (a) a periodic liquid box (LiquidStepper), (b) a closed tank with a sloshing free surface
 //  (FreeSurfaceStepper); prints MLUPS / (bandwidth / 304 B), the fraction of the memory bound.
-// Usage: lbm_bench [--n 128] [--steps 40] [--tank 128x64x64] [--tank-steps 40]
+// Usage: lbm_bench [--n 128] [--steps 40] [--tank 128x64x64] [--tank-steps 40] [--precision double|float]
+// (float: the bound is bandwidth / 152 B.)
 
 #include "bench_common.h"
 
@@ -82,6 +83,7 @@ int main(int argc, char **argv)
 {
   int n = 128, steps = 40, tank_steps = 40;
   Int3 tank{128, 64, 64};
+  PdfPrecision precision = PdfPrecision::kDouble;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto next = [&]() { return lbfs_bench::option_value(k, argc, argv); };
@@ -91,14 +93,22 @@ int main(int argc, char **argv)
       steps = std::stoi(next());
     else if (a == "--tank-steps")
       tank_steps = std::stoi(next());
-    else if (a == "--tank") {
+    else if (a == "--precision") {
+      const std::string v = next();
+      if (v != "double" && v != "float") {
+        std::fprintf(stderr, "--precision wants double or float\n");
+        return 2;
+      }
+      precision = v == "float" ? PdfPrecision::kFloat : PdfPrecision::kDouble;
+    } else if (a == "--tank") {
       const std::string v = next();
       if (std::sscanf(v.c_str(), "%dx%dx%d", &tank.x, &tank.y, &tank.z) != 3) {
         std::fprintf(stderr, "--tank wants NXxNYxNZ\n");
         return 2;
       }
     } else {
-      std::fprintf(stderr, "usage: lbm_bench [--n N] [--steps S] [--tank NXxNYxNZ] [--tank-steps S]\n");
+      std::fprintf(stderr, "usage: lbm_bench [--n N] [--steps S] [--tank NXxNYxNZ] [--tank-steps S] "
+                           "[--precision double|float]\n");
       return 2;
     }
   }
@@ -113,11 +123,14 @@ int main(int argc, char **argv)
     for (int threads = 1; threads <= max_threads; threads = threads == max_threads ? threads + 1 : std::min(2 * threads, max_threads)) {
       omp_set_num_threads(threads);
       const double bw = stream_triad_gbs(std::size_t(1) << 26);    // 3 x 512 MiB
-      const double bound = bw * 1e9 / 304.0 / 1e6;
-      std::printf("[%d thread%s] STREAM triad %.2f GB/s -> D3Q19 double bound %.1f MLUPS (304 B/update)\n",
-                  threads, threads > 1 ? "s" : "", bw, bound);
+      const bool fl = precision == PdfPrecision::kFloat;
+      const double bytes = fl ? 152.0 : 304.0;    // 19 values read and written per update
+      const double bound = bw * 1e9 / bytes / 1e6;
+      std::printf("[%d thread%s] STREAM triad %.2f GB/s -> D3Q19 %s bound %.1f MLUPS (%.0f B/update)\n",
+                  threads, threads > 1 ? "s" : "", bw, fl ? "float" : "double", bound, bytes);
       FluidParams p;
       p.tau = 0.6;
+      p.precision = precision;
       {
         auto fluid = Fluid::make_local(make_box({n, n, n}, FaceType::kPeriodic), p);
         fluid->initialize([](Int3 c) {

@@ -6,7 +6,7 @@
 // fluid step / direct forcing / bounce-back (re-voxelisation + momentum exchange).
 // Usage: particles_bench [--tank 192x192x192] [--surface 150] [--n 2000] [--radii 5,6]
 //                        [--impactor-radius 10] [--impactor-speed 0.03] [--steps 20]
-//                        [--threads 1,2]
+//                        [--threads 1,2] [--precision double|float]
 
 #include "bench_common.h"
 
@@ -59,6 +59,7 @@ struct Config {
   double imp_radius = 10.0, imp_speed = 0.03;
   int steps = 20;
   std::vector<int> threads;
+  PdfPrecision precision = PdfPrecision::kDouble;
 };
 
 // Random sequential insertion of n spheres (half radius r1, half r2), no overlap, fully inside
@@ -112,11 +113,14 @@ void run(const Config &cfg, int threads)
 {
   omp_set_num_threads(threads);
   const double bw = stream_triad_gbs(std::size_t(1) << 26);    // 3 x 512 MiB
-  const double bound = bw * 1e9 / 304.0 / 1e6;
-  std::printf("[%d thread%s] STREAM triad %.2f GB/s -> D3Q19 double bound %.1f MLUPS (304 B/update)\n", threads,
-              threads > 1 ? "s" : "", bw, bound);
+  const bool fl = cfg.precision == PdfPrecision::kFloat;
+  const double bytes = fl ? 152.0 : 304.0;    // 19 values read and written per update
+  const double bound = bw * 1e9 / bytes / 1e6;
+  std::printf("[%d thread%s] STREAM triad %.2f GB/s -> D3Q19 %s bound %.1f MLUPS (%.0f B/update)\n", threads,
+              threads > 1 ? "s" : "", bw, fl ? "float" : "double", bound, bytes);
 
   FluidParams p;
+  p.precision = cfg.precision;
   p.tau = 0.6;
   p.gravity = {0.0, 0.0, -1e-5};
   DomainSpec dom;
@@ -249,6 +253,13 @@ int main(int argc, char **argv)
       cfg.imp_speed = std::stod(next());
     } else if (a == "--steps") {
       cfg.steps = std::stoi(next());
+    } else if (a == "--precision") {
+      const std::string v = next();
+      if (v != "double" && v != "float") {
+        std::fprintf(stderr, "--precision wants double or float\n");
+        return 2;
+      }
+      cfg.precision = v == "float" ? PdfPrecision::kFloat : PdfPrecision::kDouble;
     } else if (a == "--threads") {
       std::stringstream ss(next());
       std::string item;
@@ -256,7 +267,8 @@ int main(int argc, char **argv)
     } else {
       std::fprintf(stderr,
                    "usage: particles_bench [--tank NXxNYxNZ] [--surface Z] [--n N] [--radii R1,R2] "
-                   "[--impactor-radius R] [--impactor-speed U] [--steps S] [--threads 1,2]\n");
+                   "[--impactor-radius R] [--impactor-speed U] [--steps S] [--threads 1,2] "
+                   "[--precision double|float]\n");
       return 2;
     }
   }

@@ -122,6 +122,8 @@ lbfs_fix_error(unknown_keyword
   "Illegal fix lb/freesurface command: unknown keyword colour \\(allowed: dx nu tau" "${good} colour red")
 lbfs_fix_error(collision
   "Illegal fix lb/freesurface command: collision mrt \\(allowed: bgk, trt\\)" "${good} collision mrt")
+lbfs_fix_error(precision
+  "Illegal fix lb/freesurface command: precision half \\(allowed: double, float\\)" "${good} precision half")
 lbfs_fix_error(bounceback_release_below_one
   "Illegal fix lb/freesurface command: bounceback_release must be a finite number of LB steps >= 1 \\(1: the load at once\\), got 0.5"
   "${good} bounceback_release 0.5")

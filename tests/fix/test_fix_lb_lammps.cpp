@@ -304,6 +304,52 @@ TEST(FixLBFreeSurface, ImpactorCrossingSurfaceConservesMassAndFillsPerAtomArray)
   EXPECT_GT(lmp.fixv("lb", 3), 0.0); // buoyancy and drag push up
 }
 
+TEST(FixLBFreeSurface, FloatPdfsFollowDoubleThroughTheSurface)
+{
+  // An impactor like that of ImpactorCrossingSurfaceConservesMassAndFillsPerAtomArray with
+  // precision float against double: bounce-back, covering and uncovering, conversions and the
+  // surface, all on float departures f_i - w_i. Off the lattice's mirror planes on purpose: at
+  // (2.1, 2.05) mirror cells tie exactly in the constant-volume voxelisation, and a shift of
+  // 1e-10 in x (in double alone) changes Fz by 5 % within 30 steps; float's rounding is such a
+  // shift.
+  auto run = [](const char *prec, double out[4]) {
+    Instance lmp;
+    lmp.cmds(tank);
+    lmp.cmds({"create_atoms 1 single 2.137 2.071 3.4", "set atom 1 diameter 1.6 density 3.0",
+              "group imp id 1", "velocity imp set 0 0 -2", "fix g imp gravity 20 vector 0 0 -1",
+              "fix nve imp nve/sphere"});
+    lmp.cmd(std::string(fluid_fix) + " bounceback_group imp precision " + prec);
+    lmp.cmd("run 0");
+    const double m0 = lmp.fixv("lb", 25);
+    double worst = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      lmp.cmd("run 50 pre no post no");
+      worst = std::max(worst, std::fabs(lmp.fixv("lb", 25) - m0) / m0);
+    }
+    auto **x = static_cast<double **>(lammps_extract_atom(lmp.handle, "x"));
+    auto **v = static_cast<double **>(lammps_extract_atom(lmp.handle, "v"));
+    out[0] = x[0][2];
+    out[1] = v[0][2];
+    out[2] = lmp.fixv("lb", 3);
+    out[3] = worst;
+  };
+  double d[4], f[4];
+  run("double", d);
+  run("float", f);
+  std::printf("[ float vs double ] z %.10f / %.10f, vz %.10f / %.10f, Fz %.10f / %.10f, mass drift %.2e / %.2e\n",
+              d[0], f[0], d[1], f[1], d[2], f[2], d[3], f[3]);
+  EXPECT_LT(d[0], 2.7);    // the body crossed the surface (bottom 0.8 below its centre)
+  // A float holds a departure of <~ 1e-2 to 2^-25 ~ 3e-10; the body's load sums ~300 link
+  // momenta: a few 1e-9 of it per step (measured after 400 steps: 6e-9 relative, path 1e-10).
+  // 1e-6 relative on the load and velocity, 1e-7 on the path, leave a margin of 100.
+  EXPECT_NEAR(f[0], d[0], 1e-7);
+  EXPECT_NEAR(f[1], d[1], 1e-6 * std::fabs(d[1]));
+  EXPECT_NEAR(f[2], d[2], 1e-6 * std::fabs(d[2]));
+  // Worst case of the rest population's rounding (lbm_core FloatPdfs.SloshingConservesMass):
+  // steps x 2^-25 x 1e-2 relative, 400 steps.
+  EXPECT_LT(f[3], 400 * 0x1p-25 * 1e-2);
+}
+
 TEST(FixLBFreeSurface, SubstepsEqualSmallerTimeStep)
 {
   // dt = 2e-3 with 2 LB substeps is the same lattice as dt = 1e-3 with 1: fields bitwise equal.

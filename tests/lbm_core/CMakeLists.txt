@@ -12,6 +12,7 @@ add_executable(lbm_core_tests
   test_simd_levels.cpp
   test_initial_state.cpp
   test_row_field.cpp
+  test_float_pdfs.cpp
 )
 target_link_libraries(lbm_core_tests PRIVATE lbm_core GTest::gtest_main lbfs_warnings)
 gtest_discover_tests(lbm_core_tests DISCOVERY_TIMEOUT 60)

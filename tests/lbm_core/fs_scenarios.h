@@ -24,14 +24,17 @@ inline double martin_moyce_z(double t)
 struct DamBreakResult {
   std::vector<double> t, z;    // dimensionless time and front position
   double mass_drift = 0.0;     // max |M - M0| / M0
+  int steps = 0;
 };
 
 // Quasi-2D dam break: column a wide, 2a high, against the -x wall of a tank 6a long.
 // Lattice: g chosen so that sqrt(2 g a) = vscale (front speed ~ 1.4 vscale).
-inline DamBreakResult dam_break(int a, double tau, double vscale, double t_end, Int3 parts = {1, 1, 1})
+inline DamBreakResult dam_break(int a, double tau, double vscale, double t_end, Int3 parts = {1, 1, 1},
+                                PdfPrecision precision = PdfPrecision::kDouble)
 {
   FluidParams p;
   p.tau = tau;
+  p.precision = precision;
   const double g = vscale * vscale / (2.0 * a);
   p.gravity = {0.0, 0.0, -g};
   const int nx = 6 * a, nz = 2 * a + a / 2;
@@ -47,6 +50,7 @@ inline DamBreakResult dam_break(int a, double tau, double vscale, double t_end, 
   const double m0 = st.initial_mass();
   const double tscale = std::sqrt(2.0 * g / a);
   const int steps = static_cast<int>(t_end / tscale);
+  r.steps = steps;
   for (int s = 1; s <= steps; ++s) {
     st.step();
     r.mass_drift = std::max(r.mass_drift, std::abs(st.stats().mass - m0) / m0);

@@ -27,9 +27,11 @@ MPI_Comm make_cart(bool periodic_flags)
 }
 
 // A dam break with walls in x and z and periodic y; gravity and conversions every step.
-std::unique_ptr<Fluid> dam(std::unique_ptr<HaloExchange> halo, const DomainSpec &d)
+std::unique_ptr<Fluid> dam(std::unique_ptr<HaloExchange> halo, const DomainSpec &d,
+                           PdfPrecision precision = PdfPrecision::kDouble)
 {
   FluidParams p;
+  p.precision = precision;
   p.tau = 0.55;
   p.gravity = {0.0, 0.0, -1e-4};
   auto fluid = std::make_unique<Fluid>(d, p, std::move(halo));
@@ -44,12 +46,15 @@ std::unique_ptr<Fluid> dam(std::unique_ptr<HaloExchange> halo, const DomainSpec 
 TEST(Mpi, FreeSurfaceMatchesOneBlock)
 {
   // Every rank also runs the whole box in one block and compares its own cells: the stages
-  // only gather, so the fields agree to round-off (the pool share is the one global sum).
-  for (bool lammps_like : {false, true}) {    // LAMMPS's communicator is periodic everywhere
+  // only gather, so the fields agree to round-off (the pool share is the one global sum). Float
+  // PDFs (the last case) travel as floats: the same agreement.
+  for (int variant : {0, 1, 2}) {
+    const bool lammps_like = variant > 0;    // LAMMPS's communicator is periodic everywhere
+    const PdfPrecision prec = variant == 2 ? PdfPrecision::kFloat : PdfPrecision::kDouble;
     const DomainSpec d = test::box(24, 6, 18, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip);
     MPI_Comm cart = make_cart(lammps_like);
-    auto par = dam(std::make_unique<MpiHaloExchange>(d, cart), d);
-    auto ref = dam(std::make_unique<LocalHaloExchange>(d, Int3{1, 1, 1}), d);
+    auto par = dam(std::make_unique<MpiHaloExchange>(d, cart), d, prec);
+    auto ref = dam(std::make_unique<LocalHaloExchange>(d, Int3{1, 1, 1}), d, prec);
     FreeSurfaceStepper sp(*par), sr(*ref);
     for (int s = 0; s < 200; ++s) {
       sp.step();
@@ -66,9 +71,9 @@ TEST(Mpi, FreeSurfaceMatchesOneBlock)
     });
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    std::printf("[ measured ] rank %d (periodic cart %d): %d type differences, max field difference %.2e, "
+    std::printf("[ measured ] rank %d (periodic cart %d, %s PDFs): %d type differences, max field difference %.2e, "
                 "bottom force %.6e vs %.6e\n",
-                rank, int(lammps_like), type_diff, dmax, sp.stats().wall_force[kZm][2], sr.stats().wall_force[kZm][2]);
+                rank, int(lammps_like), prec == PdfPrecision::kFloat ? "float" : "double", type_diff, dmax, sp.stats().wall_force[kZm][2], sr.stats().wall_force[kZm][2]);
     EXPECT_EQ(type_diff, 0);
     EXPECT_LT(dmax, 1e-13);
     EXPECT_NEAR(sp.stats().wall_force[kZm][2], sr.stats().wall_force[kZm][2], 1e-13);

@@ -26,8 +26,13 @@ Fields fields_of(Fluid &fluid)
   Fields out;
   for (Block &b : fluid.blocks()) {
     const std::size_t n = d3q19::kQ * b.ncells();
-    out.emplace_back(b.pdf(), b.pdf() + n);
-    out.emplace_back(b.pdf_next(), b.pdf_next() + n);
+    if (b.pdf_precision() == PdfPrecision::kFloat) {    // each float exactly as a double
+      out.emplace_back(b.pdf_data<float>(), b.pdf_data<float>() + n);
+      out.emplace_back(b.pdf_next_data<float>(), b.pdf_next_data<float>() + n);
+    } else {
+      out.emplace_back(b.pdf_data<double>(), b.pdf_data<double>() + n);
+      out.emplace_back(b.pdf_next_data<double>(), b.pdf_next_data<double>() + n);
+    }
     for (const std::vector<double> *v : {&b.fill, &b.mass}) out.push_back(*v);
     std::vector<double> macro(4 * b.ncells());    // the sparse moments, every cell
     for (std::size_t c = 0; c < b.ncells(); ++c)
@@ -47,9 +52,10 @@ Fields fields_of(Fluid &fluid)
 
 // A sloshing tank with an odd x extent (partial vectors at every width), no-slip and
 // free-slip walls, a node force on part of the liquid and direct forcing on a few cells.
-Fields tank_run()
+Fields tank_run(PdfPrecision precision = PdfPrecision::kDouble)
 {
   FluidParams p;
+  p.precision = precision;
   p.tau = 0.58;
   p.gravity = {0.0, 0.0, -1e-4};
   auto fluid = Fluid::make_local(test::box(37, 7, 22, FaceType::kNoSlip, FaceType::kFreeSlip,
@@ -116,7 +122,7 @@ TEST(SimdLevels, EveryLevelGivesTheSameBits)
   int lowest = 0;
   while (!simd::available(static_cast<simd::Level>(lowest))) ++lowest;
   ASSERT_TRUE(simd::set_level(static_cast<simd::Level>(lowest)));
-  const Fields tank = tank_run(), box = periodic_run();
+  const Fields tank = tank_run(), box = periodic_run(), tank_float = tank_run(PdfPrecision::kFloat);
   int tested = 0;
   for (int l = lowest + 1; l < simd::kLevels; ++l) {
     if (!simd::set_level(static_cast<simd::Level>(l))) continue;
@@ -124,6 +130,7 @@ TEST(SimdLevels, EveryLevelGivesTheSameBits)
                 simd::name(static_cast<simd::Level>(lowest)));
     expect_same_bits(tank_run(), tank, "tank");
     expect_same_bits(periodic_run(), box, "periodic box");
+    expect_same_bits(tank_run(PdfPrecision::kFloat), tank_float, "tank, float PDFs");
     ++tested;
   }
   simd::set_level(saved);
