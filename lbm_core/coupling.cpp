@@ -1,14 +1,19 @@
 #include "coupling.h"
 
+#include <omp.h>
+
 #include <sstream>
 
 namespace lbfs {
 
-void run_sweeps(const std::vector<Sweep> &sweeps, HaloExchange &halo)
+void run_sweeps(const std::vector<Sweep> &sweeps, HaloExchange &halo, double *seconds)
 {
-  for (const Sweep &s : sweeps) {
+  for (std::size_t k = 0; k < sweeps.size(); ++k) {
+    const Sweep &s = sweeps[k];
+    const double t0 = seconds ? omp_get_wtime() : 0.0;
     s.run();
     for (Field f : s.exchange_after) halo.exchange(f);
+    if (seconds) seconds[k] += omp_get_wtime() - t0;
   }
 }
 

@@ -63,8 +63,9 @@ struct Sweep {
   std::function<void()> run;
   std::vector<Field> exchange_after;
 };
-// Runs the sweeps in order, each followed by its exchanges.
-void run_sweeps(const std::vector<Sweep> &sweeps, HaloExchange &halo);
+// Runs the sweeps in order, each followed by its exchanges; seconds (optional, one per sweep)
+// accumulates each sweep's wall time, its exchanges included.
+void run_sweeps(const std::vector<Sweep> &sweeps, HaloExchange &halo, double *seconds = nullptr);
 // The list as a table (name | reads | writes | exchange after), one line per sweep.
 std::string describe_sweeps(const std::vector<Sweep> &sweeps);
 

@@ -395,8 +395,17 @@ void FreeSurfaceStepper::build_sweeps()
 
 void FreeSurfaceStepper::step()
 {
-  run_sweeps(sweeps_, fluid_.halo());
+  if (seconds_.size() != sweeps_.size()) reset_timing();
+  run_sweeps(sweeps_, fluid_.halo(), seconds_.data());
   stats_.step = ++step_;
+}
+
+std::vector<std::pair<std::string, double>> FreeSurfaceStepper::sweep_times() const
+{
+  std::vector<std::pair<std::string, double>> out;
+  for (std::size_t k = 0; k < sweeps_.size(); ++k)
+    out.emplace_back(sweeps_[k].name, k < seconds_.size() ? seconds_[k] : 0.0);
+  return out;
 }
 
 void FreeSurfaceStepper::stream_collide_sweep()

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lbfs {
@@ -38,6 +39,10 @@ class FreeSurfaceStepper {
   double initial_mass() const { return mass0_; }
   // Takes the current total mass as the reference of the invariant (after a restart).
   void reset_mass_reference() { mass0_ = fluid_.total_mass(); }
+  // Wall time spent in each sweep of step() (the order of schedule()), its exchanges included,
+  // since construction or reset_timing(); on this process.
+  std::vector<std::pair<std::string, double>> sweep_times() const;
+  void reset_timing() { seconds_.assign(sweeps_.size(), 0.0); }
 
  private:
   void build_sweeps();
@@ -57,6 +62,7 @@ class FreeSurfaceStepper {
   std::unique_ptr<HookCoupling> hooks_;    // StepHooks given to the constructor, if any
   Couplings couplings_;
   std::vector<Sweep> sweeps_;
+  std::vector<double> seconds_;    // per sweep
   bool normal_weighted_ = true;
   double pooled_ = 0.0;    // this step: excess mass sent to the pool (stage 5)
   long long conv_ = 0;     // this step: conversions on this process (stage 6)

@@ -24,6 +24,26 @@ using namespace d3q19;
 // Each unit's own copy (internal linkage), as when the three were one file.
 namespace {
 
+// c.x = cx x + cy y + cz z, left to right, with the terms of zero components left out: the
+// compiler must keep a product 0 * x (it is -0 or NaN for some x), and after unrolling the
+// collision's components are constants, so this drops 48 of its ~300 operations per cell. The
+// result is that of the full sum but for the sign of an exact zero.
+template <class T> inline T cdot(int cx, int cy, int cz, const T &x, const T &y, const T &z)
+{
+  if (cx) {
+    T r = double(cx) * x;
+    if (cy) r = r + double(cy) * y;
+    if (cz) r = r + double(cz) * z;
+    return r;
+  }
+  if (cy) {
+    T r = double(cy) * y;
+    if (cz) r = r + double(cz) * z;
+    return r;
+  }
+  return double(cz) * z;
+}
+
 // TRT collision with Guo forcing, pair-wise over opposite directions; BGK is wp == wm.
 // u must already contain the F/2 shift.
 // T is double or a GCC vector of doubles (the explicit-SIMD fast path); scalars broadcast.
@@ -35,9 +55,8 @@ inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, 
   const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
 #pragma GCC unroll 9
   for (int k = 1; k < kQ; k += 2) {
-    const double cx = kCx[k], cy = kCy[k], cz = kCz[k];
-    const T cu = cx * ux + cy * uy + cz * uz;
-    const T cf = cx * fx + cy * fy + cz * fz;
+    const T cu = cdot(kCx[k], kCy[k], kCz[k], ux, uy, uz);
+    const T cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
     const double w = kW[k];
     const T fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
     const T eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
@@ -123,6 +142,35 @@ inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const
   const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
   collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
   return ux * ux + uy * uy + uz * uz;
+}
+
+// The same collision on departures s_i = f_i - w_i (float storage, fast rows), with
+// drho = rho - 1 = sum s_i: the weights cancel from the differences, so no w_i is added on load
+// or subtracted on store (38 operations per cell). The symmetric equilibrium's departure is
+// w (drho + rho (4.5 (c.u)^2 - 1.5 u^2)). s[0] is left for the store, which closes the balance
+// on the rounded values (fast_row). Returns |u|^2.
+inline V collide_departures(V s[kQ], V rho, V drho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p)
+{
+  const V inv = 1.0 / rho;
+  const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
+  const V uu = ux * ux + uy * uy + uz * uz;
+  const V uf = ux * fx + uy * fy + uz * fz;
+  const double wp = p.omega_plus, wm = p.omega_minus;
+  const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
+#pragma GCC unroll 9
+  for (int k = 1; k < kQ; k += 2) {
+    const V cu = cdot(kCx[k], kCy[k], kCz[k], ux, uy, uz);
+    const V cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
+    const double w = kW[k];
+    const V sp = 0.5 * (s[k] + s[k + 1]), sm = 0.5 * (s[k] - s[k + 1]);
+    const V eqp = w * (drho + rho * (4.5 * cu * cu - 1.5 * uu));
+    const V eqm = w * rho * 3.0 * cu;
+    const V dp = wp * (eqp - sp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
+    const V dm = wm * (eqm - sm) + km * w * 3.0 * cf;
+    s[k] += dp + dm;
+    s[k + 1] += dp - dm;
+  }
+  return uu;
 }
 
 // Direct forcing of one cell (or kW8 lanes) inside the collision: with A = sum of the node

@@ -36,6 +36,7 @@ class FixLBFSFreeSurface : public Fix {
   void setup(int) override;
   void post_force(int) override;
   void end_of_step() override;
+  void post_run() override;
   double compute_vector(int) override;
   void *extract(const char *, int &) override;
 
@@ -114,6 +115,10 @@ class FixLBFSFreeSurface : public Fix {
   bool outside_warned_ = false;
   bool wall_warned_ = false; // a bounce-back body reached a lattice wall (once per run)
   long long lb_steps_ = 0;
+  // This run (since setup): wall time of the fluid's part of the MD steps (advance_fluid) and
+  // the LB steps taken, for the timing table of post_run().
+  double t_fluid_ = 0.0;
+  long long lb_steps_setup_ = 0;
   double outputs_[kNumOutputs];
   double **hforce_ = nullptr; // per-atom hydrodynamic force (3) and torque (3)
   double **vprev_ = nullptr;  // per-atom v, omega of the last fluid step (interior fluid)

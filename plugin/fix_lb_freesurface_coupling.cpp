@@ -26,6 +26,7 @@
 #include "modify.h"
 #include "region.h"
 #include "update.h"
+#include "utils.h"
 
 #include <algorithm>
 #include <cmath>
@@ -79,10 +80,32 @@ void FixLBFSFreeSurface::apply_hydro_forces()
 void FixLBFSFreeSurface::advance_fluid()
 {
   // Previous velocities of the grains' ghost copies (interior-fluid term).
+  const double t0 = MPI_Wtime();
   if (physical_grains_ && coupled_bit_ && vprev_valid_) comm->forward_comm_fix(this, 6);
   gather_bodies();
   step_fluid();
   scatter_forces();
+  t_fluid_ += MPI_Wtime() - t0;
+}
+
+// Where the fluid's time went in this run, on rank 0: each sweep of the LB step (the schedule
+// printed at setup), and the coupling's own work outside them (gathering the bodies, summing
+// and scattering their loads, communication). A user's first look at a slow run.
+void FixLBFSFreeSurface::post_run()
+{
+  const long long steps = lb_steps_ - lb_steps_setup_;
+  if (comm->me != 0 || steps <= 0 || t_fluid_ <= 0.0) return;
+  std::string out = fmt::format("fix lb/freesurface {}: {} LB steps in {:.4g} s of wall time on rank 0 "
+                                "({:.4g} ms per LB step):\n",
+                                id, steps, t_fluid_, 1e3 * t_fluid_ / static_cast<double>(steps));
+  double in_sweeps = 0.0;
+  for (const auto &st : impl_->stepper->sweep_times()) {
+    out += fmt::format("  {:<36} {:9.4g} s {:5.1f} %\n", st.first, st.second, 100.0 * st.second / t_fluid_);
+    in_sweeps += st.second;
+  }
+  const double rest = t_fluid_ - in_sweeps;
+  out += fmt::format("  {:<36} {:9.4g} s {:5.1f} %\n", "coupling (gather, loads)", rest, 100.0 * rest / t_fluid_);
+  utils::logmesg(lmp, out);
 }
 
 // substeps_ LB steps with the bodies on their straight path over this MD step; the loads,

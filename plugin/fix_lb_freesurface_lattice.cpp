@@ -208,6 +208,9 @@ void FixLBFSFreeSurface::setup(int /*vflag*/)
   }
 
   wall_warned_ = false; // the wall-contact warning of gather_bodies(): once per run
+  t_fluid_ = 0.0;
+  lb_steps_setup_ = lb_steps_;
+  impl_->stepper->reset_timing();
   const double body = max_body_speed() / u_scale_; // collective: all ranks
 
   // Compressibility of the liquid column: the hydrostatic density rises by 3 g_lb H_lb from the

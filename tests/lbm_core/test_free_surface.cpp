@@ -338,3 +338,45 @@ TEST(Decomposition, FieldsIndependentOfThreadCount)
 
 }    // namespace
 }    // namespace lbfs
+
+namespace lbfs {
+namespace {
+
+TEST(Timing, SweepTimesCoverTheStep)
+{
+  // One entry per sweep of the schedule, in its order; together they are the step's time (what
+  // step() does besides running the sweeps is a counter), so their sum lies within the wall time
+  // measured around the steps, and reset_timing() starts again from zero.
+  FluidParams p;
+  p.tau = 0.55;
+  p.gravity = {0.0, 0.0, -1e-4};
+  auto fluid = Fluid::make_local(test::box(24, 6, 18, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip), p);
+  fluid->initialize([](Int3 c) {
+    CellInit ci;
+    ci.type = (c.x < 10 && c.z < 14) ? kLiquid : kGas;
+    return ci;
+  });
+  FreeSurfaceStepper st(*fluid);
+  const double t0 = omp_get_wtime();
+  for (int s = 0; s < 50; ++s) st.step();
+  const double wall = omp_get_wtime() - t0;
+  const auto times = st.sweep_times();
+  const std::string sched = st.schedule();
+  double sum = 0.0;
+  std::size_t pos = 0;
+  for (const auto &t : times) {
+    EXPECT_GE(t.second, 0.0) << t.first;
+    sum += t.second;
+    const std::size_t at = sched.find(t.first, pos);    // same names, same order
+    ASSERT_NE(at, std::string::npos) << t.first;
+    pos = at + t.first.size();
+  }
+  EXPECT_EQ(static_cast<std::size_t>(std::count(sched.begin(), sched.end(), '\n')), times.size());
+  EXPECT_GT(sum, 0.0);
+  EXPECT_LE(sum, wall);
+  st.reset_timing();
+  for (const auto &t : st.sweep_times()) EXPECT_EQ(t.second, 0.0);
+}
+
+}    // namespace
+}    // namespace lbfs
