@@ -104,6 +104,12 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
       fz += t[2];
     }
     if (kDF) {
+      // The slots of the cells two vectors on: a row's nodes sit in runs of their particles'
+      // slots (a new run per particle), each run's first line a cache miss the loop would wait
+      // on (a slot is one 64-byte line).
+      if (x0 + 3 * kW8 <= nx)
+        for (int l = 0; l < kW8; ++l)
+          if (const std::int32_t s = dfs[x0 + 2 * kW8 + l]) __builtin_prefetch(pool + 8 * (static_cast<std::size_t>(s) - 1), 1, 3);
       bool any = false;
       for (int l = 0; l < len; ++l) any = any || dfs[x0 + l] != 0;
       if (any) {    // most vectors hold no particle node; lanes without one get A = B = 0
@@ -258,10 +264,13 @@ template <class S> KernelStats stream_collide_t(Block &b, const KernelParams &p)
   const bool ascending = b.pdf_ascending();
   // One plane after the other (Block::pdf): a plane's writes overwrite the current state two
   // planes behind it, which the barrier of the loop over the plane's rows keeps out of reach.
+  // Rows are shared out dynamically: a plane through the surface or the impactor has rows of
+  // general cells several times as costly as bulk rows, and every thread waits for the plane's
+  // slowest at the barrier (each row's sums have their own slot: the result does not change).
 #pragma omp parallel if (b.ncells() > kOmpMinCells)
   for (int zz = 0; zz < e.z; ++zz) {
     const int z = ascending ? zz : e.z - 1 - zz;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 4)
     for (int y = 0; y < e.y; ++y) {
       const std::size_t ri = static_cast<std::size_t>(y) + static_cast<std::size_t>(e.y) * z;
       RowSums &rs = rsum[ri];

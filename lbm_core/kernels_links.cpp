@@ -194,7 +194,16 @@ template <class S> bool prefill_row_walls(Block &b, S *a, std::size_t ri, const 
   const std::size_t n = b.ncells();
   const std::uint32_t lo = b.wall_link_rows[ri], hi = b.wall_link_rows[ri + 1];
   bool any = false;
+  // The row's PDFs are not in cache yet (the kernel reads them after this), and each link waits
+  // on its load: ask for the populations of the links kAhead records on (measured: the loads
+  // were 40 % of this function's samples in the N = 2000 job). The order of the sums is kept.
+  constexpr std::uint32_t kAhead = 24;
   for (std::uint32_t k = lo; k < hi; ++k) {
+    if (k + kAhead < hi) {
+      const Block::WallLinkRec &ra = b.wall_links[k + kAhead];
+      __builtin_prefetch(a + ra.io * n + ra.c);
+      __builtin_prefetch(a + ra.i * n + ra.s, 1);
+    }
     const Block::WallLinkRec &r = b.wall_links[k];
     if (b.type(r.s) != r.ts || !is_fluid(b.type(r.c))) continue;
     const int i = r.i;

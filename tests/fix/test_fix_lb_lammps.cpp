@@ -195,14 +195,16 @@ TEST(FixLBFreeSurface, AddedMassStartOfDenseSphere)
   EXPECT_NEAR(alpha / expected, 1.0, 0.08);
 }
 
-TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
+// A run of 200 steps against 60 + 40 steps, write_restart, and 100 in a fresh instance: the
+// restart carries everything (precision double: bitwise; float: see below).
+void restart_matches_uninterrupted(const std::string &precision)
 {
   const std::vector<std::string> setup = {
       "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0", "group imp id 1",
       "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
   // bounceback_release 5: the held load must travel in the record (compared below with it).
   const std::string fix =
-      std::string(fluid_fix) + " gravity 3 0 -20 bounceback_group imp bounceback_release 5";
+      std::string(fluid_fix) + " gravity 3 0 -20 bounceback_group imp bounceback_release 5 precision " + precision;
   std::vector<double> out_a, out_b, out_half;
   {
     Instance a; // uninterrupted: run 200
@@ -248,10 +250,23 @@ TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun)
               ra.size(), dmax, omax, out_a[2], held_z);
   EXPECT_EQ(ra[ra.size() - 7], 1.0); // one body
   EXPECT_NE(held_z, 0.0);
-  EXPECT_EQ(dmax, 0.0);
-  EXPECT_EQ(omax, 0.0);
+  if (precision == "double") {
+    EXPECT_EQ(dmax, 0.0);
+    EXPECT_EQ(omax, 0.0);
+  } else {
+    // The record holds w_i + s_i in double and reading takes float((w_i + s_i) - w_i): exact
+    // (Sterbenz) but for the rounding of w_i + s_i, 2^-58, which moves a departure below
+    // 2^-34 ~ 6e-11 by up to one float ulp. 1e-12 of the record's values and outputs (~1)
+    // is far above what such a slip leaves after 100 steps and far below any real difference.
+    EXPECT_LT(dmax, 1e-12);
+    EXPECT_LT(omax, 1e-12 * std::fabs(out_a[2]));
+  }
   EXPECT_NE(out_a[2], 0.0);
 }
+
+TEST(FixLBFreeSurface, ContinuationAndRestartMatchUninterruptedRun) { restart_matches_uninterrupted("double"); }
+
+TEST(FixLBFreeSurface, FloatPdfsRestartMatchesUninterruptedRun) { restart_matches_uninterrupted("float"); }
 
 TEST(FixLBFreeSurface, ExtractViscosityAndDensity)
 {
