@@ -16,6 +16,10 @@ namespace {
 
 constexpr int kRowsAhead = 3;
 
+// Two doubles in one SSE2 register (GCC/Clang vector extension): each lane's operations are the
+// scalar ones, bit for bit (-ffp-contract=off: no fused multiply-add).
+typedef double V2 __attribute__((vector_size(16)));
+
 // Whether the node at local x of a row (ry2 = ry^2, rz2 = rz^2) lies inside the sphere: the
 // voxelisation's test, rx^2 + ry^2 + rz^2 < a^2 with rx = x + ox - c, evaluated in the same order.
 struct RowTest {
@@ -95,6 +99,7 @@ std::size_t DirectForcing::bytes(const Fluid &fluid) const
   for (const std::vector<std::vector<Shared>> *v : {&shared_, &shared_thread_})
     for (const std::vector<Shared> &l : *v) sum += l.capacity() * sizeof(Shared);
   for (const std::vector<unsigned char> &l : outside_thread_) sum += l.capacity();
+  sum += split_.capacity() * sizeof(std::size_t) + mids_.capacity() * sizeof(mids_[0]);
   return sum;
 }
 
@@ -210,6 +215,32 @@ void DirectForcing::span_particle(const Fluid &fluid, std::size_t k)
   }
 }
 
+// split_[0 .. nt]: cell ranges [split_[t], split_[t + 1]) of nt threads holding about equal shares
+// of the nodes of block bi (each particle's nodes counted at the middle of its cell range), not
+// equal shares of the cells: the suspension fills the lower part of the lattice, and equal cell
+// ranges left one of two threads ~3/4 of the work. Any split gives the same sums (each cell's
+// contributions are added in particle order by the one thread that owns it).
+void DirectForcing::split_cells(std::size_t bi, std::size_t n, std::size_t nt)
+{
+  const std::size_t np = parts_.size();
+  mids_.clear();
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    const ParticleNodes &pn = nodes_[bi * np + k];
+    if (pn.nodes == 0) continue;
+    mids_.emplace_back(pn.cmin + (pn.cmax - pn.cmin) / 2, pn.nodes);
+    total += pn.nodes;
+  }
+  std::sort(mids_.begin(), mids_.end());
+  split_.assign(nt + 1, n);
+  split_[0] = 0;
+  std::size_t acc = 0, t = 1;
+  for (const auto &[mid, nodes] : mids_) {
+    acc += nodes;
+    for (; t < nt && acc * nt >= t * total; ++t) split_[t] = mid + 1;
+  }
+}
+
 // Slots of block bi: clear last call's, then fill this call's. The first particle (in index
 // order) covering a cell claims it with its node's own slot (A = w, B = w u_p); later particles
 // add their w and w u_p to that slot and are listed as shared nodes. Threads own disjoint ranges
@@ -233,8 +264,9 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t clo = n / nt * t + std::min(t, n % nt);
-    const std::size_t chi = clo + n / nt + (t < n % nt ? 1 : 0);
+#pragma omp single
+    split_cells(bi, n, nt);
+    const std::size_t clo = split_[t], chi = split_[t + 1];
     auto mine = [&](const ParticleNodes &pn) { return pn.nodes != 0 && pn.cmax >= clo && pn.cmin < chi; };
     // Calls fn(box, y, z, c0, xa, xb, j0) for each non-empty row span: cells c0 .. c0 + xb - xa,
     // the first being node j0 (slot box.first + j0 - ...) of the particle.
@@ -285,9 +317,15 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
           }
         }
         const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
-        for (int x = xa; x <= xb; ++x) {
+        // u_p = v + omega x r with omega x r = (om1 rz - om2 ry, om2 rx - om0 rz, om0 ry - om1 rx):
+        // the row-constant parts once per row (the same operations as Eigen's cross()).
+        const double u0 = p.v[0] + (p.omega[1] * rz - p.omega[2] * ry), om0rz = p.omega[0] * rz,
+                     om0ry = p.omega[0] * ry;
+        // This thread's part of the row: cells clo <= c0 + (x - xa) < chi.
+        const int xlo = c0 >= clo ? xa : xa + static_cast<int>(clo - c0);
+        const int xhi = c0 + static_cast<std::size_t>(xb - xa) < chi ? xb : xa + static_cast<int>(chi - 1 - c0);
+        for (int x = xlo; x <= xhi; ++x) {
           const std::size_t c = c0 + static_cast<std::size_t>(x - xa);
-          if (c < clo || c >= chi) continue;
           double *q = P + 8 * (g0 + static_cast<std::size_t>(x - xa));
           const std::uint8_t ty = b.type(c);
           double w = 1.0;
@@ -310,7 +348,7 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
             continue;
           }
           const double rx = x + o.x - bx.cen[0];
-          const Eigen::Vector3d u = p.v + p.omega.cross(Eigen::Vector3d(rx, ry, rz));    // u_p at the node
+          const double u[3] = {u0, p.v[1] + (p.omega[2] * rx - om0rz), p.v[2] + (om0ry - p.omega[1] * rx)};    // u_p at the node
           const std::int32_t s = S[c];
           if (s == 0) {
             const std::size_t g = g0 + static_cast<std::size_t>(x - xa);
@@ -352,106 +390,137 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
 
 // Force and torque on particle k from the moments the kernel stored in the slots of its nodes:
 // each node gives w rho (u_f - u_p), summed in visiting order (block, image, z, y, x); the
-// immersion sums in the same order.
+// interior loads and the immersion sums in the same order, in the same walk. Every sum adds the
+// same terms in the same order as the vector formulas of the header (each term computed by the
+// same operations, the row-constant ones once per row), so the bits do not depend on how the
+// loop is arranged (one walk, not one per group of sums: 25 % less time). Not Eigen: its 2-wide
+// packets over 3-vectors stored and reloaded overlapping halves on the stack (a store-forwarding
+// stall per node); our own pairs of lanes (V2) hold two sums each.
 void DirectForcing::sum_loads(const Fluid &fluid, std::size_t k)
+{
+  if (prev_.empty())
+    sum_loads_impl<false>(fluid, k);
+  else
+    sum_loads_impl<true>(fluid, k);
+}
+
+template <bool Interior>
+void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
 {
   const std::vector<Block> &blocks = fluid.blocks();
   const std::size_t np = parts_.size();
   const SphereState &p = parts_[k];
-  const bool interior = !prev_.empty();
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero();
-  if (interior) {
-    dv = p.v - prev_[k].v;
-    dw = p.omega - prev_[k].omega;
-  }
-  // Calls fn(rx, ry, rz, w, mc) for every node in visiting order: w its weight and mc its slot's
-  // rho, u_f, or w = 0 and mc = nullptr where it is not forced. The sums below walk the nodes
-  // once per group (each sum still adds its terms in visiting order: the same bits): one loop
-  // with all 29 accumulators spilled them to the stack and stalled on store forwarding.
-  auto walk = [&](auto &&fn) {
-    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-      const Block &b = blocks[bi];
-      const Int3 o = b.offset();
-      const double *P = b.df_pool.data();
-      const ParticleNodes &pn = nodes_[bi * np + k];
-      if (pn.nodes == 0) continue;
-      const std::vector<Shared> &shb = shared_[bi];
-      auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
-                                 [](const Shared &x, std::size_t g) { return x.node < g; });
-      for (const ImageBox &bx : pn.boxes) {
-        const int *sp = pn.spans.data() + bx.rows;
-        std::size_t g = bx.first;
-        for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
-          for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
-            const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
-            for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
-              const double rx = x + o.x - bx.cen[0];
-              double w;
-              std::size_t ms = g;
-              if (sh != shb.end() && sh->node == g) {
-                w = sh->w;
-                ms = sh->slot;
-                ++sh;
-              } else {
-                w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
-              }
-              fn(rx, ry, rz, w, w == 0.0 ? nullptr : P + 8 * ms + 4);
-            }
-          }
-      }
-    }
-  };
-  SphereLoad load, inner;
-  SphereStresslet st;
-  SphereImmersion im;
-  // f = w rho (u_f - (v + omega x r)), torque += r x f, S -= r f^T, written out in scalars (the
-  // same operations as Eigen's cross and outer products): Eigen's 2-wide packets over 3-vectors
-  // stored and reloaded overlapping halves on the stack (a store-forwarding stall per node).
-  double fs[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   const double v[3] = {p.v[0], p.v[1], p.v[2]}, om[3] = {p.omega[0], p.omega[1], p.omega[2]};
-  walk([&](double rx, double ry, double rz, double w, const double *mc) {
-    if (!mc) return;
-    const double r[3] = {rx, ry, rz};
-    const double wr = w * mc[0];
-    const double c[3] = {om[1] * r[2] - om[2] * r[1], om[2] * r[0] - om[0] * r[2], om[0] * r[1] - om[1] * r[0]};
-    double f[3];
-    for (int d = 0; d < 3; ++d) f[d] = wr * (mc[1 + d] - (v[d] + c[d]));
-    for (int d = 0; d < 3; ++d) fs[d] += f[d];
-    ts[0] += r[1] * f[2] - r[2] * f[1];
-    ts[1] += r[2] * f[0] - r[0] * f[2];
-    ts[2] += r[0] * f[1] - r[1] * f[0];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) ss[i][j] -= r[i] * f[j];
-  });
-  for (int d = 0; d < 3; ++d) {
-    load.force[d] = fs[d];
-    load.torque[d] = ts[d];
-    for (int j = 0; j < 3; ++j) st.s(d, j) = ss[d][j];
+  double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
+  if (Interior)
+    for (int d = 0; d < 3; ++d) {
+      dv[d] = p.v[d] - prev_[k].v[d];
+      dw[d] = p.omega[d] - prev_[k].omega[d];
+    }
+  // The sums in pairs of lanes (two per SSE2 register: 15 registers of sums instead of 29, which
+  // spilled to the stack), each lane the same scalar sum (x - y as x + (-y), which is exact):
+  //   loads     f = w rho (u_f - (v + omega x r)): force, torque r x f, S -= r f^T;
+  //   interior  fi = w rho (dv + dw x r): force, torque r x fi;
+  //   immersion every node 1 and r, a forced one w and w r.
+  const V2 zero = {0.0, 0.0};
+  V2 a0 = zero;     // fs0, fi0
+  V2 fs = zero;     // fs1, fs2
+  V2 sc0 = zero;    // ss10, ss20
+  V2 s0 = zero, s1 = zero, s2 = zero;    // ss[i][1], ss[i][2]
+  V2 t12 = zero, tt0 = zero;             // ts1, ts2; ts0, ti0
+  V2 fis = zero, ti12 = zero;            // fi1, fi2; ti1, ti2
+  V2 n0 = zero, nyz = zero, w0 = zero, wyz = zero;    // nr0, nn; nr1, nr2; nwr0, nw; nwr1, nwr2
+  double ss00 = 0.0;
+  const V2 v12 = {v[1], v[2]}, om21 = {om[2], om[1]}, dv12 = {dv[1], dv[2]}, dw21 = {dw[2], dw[1]};
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    const Block &b = blocks[bi];
+    const Int3 o = b.offset();
+    const double *P = b.df_pool.data();
+    const ParticleNodes &pn = nodes_[bi * np + k];
+    if (pn.nodes == 0) continue;
+    const std::vector<Shared> &shb = shared_[bi];
+    auto sh = std::lower_bound(shb.begin(), shb.end(), pn.boxes.front().first,
+                               [](const Shared &x, std::size_t g) { return x.node < g; });
+    for (const ImageBox &bx : pn.boxes) {
+      const int *sp = pn.spans.data() + bx.rows;
+      std::size_t g = bx.first;
+      for (int z = bx.lo[2]; z <= bx.hi[2]; ++z)
+        for (int y = bx.lo[1]; y <= bx.hi[1]; ++y, sp += 2) {
+          if (sp[1] < sp[0]) continue;
+          const double ry = y + o.y - bx.cen[1], rz = z + o.z - bx.cen[2];
+          // Row constants of omega x r = (om1 rz - om2 ry, om2 rx - om0 rz, om0 ry - om1 rx)
+          // and of dw x r.
+          const double vc0 = v[0] + (om[1] * rz - om[2] * ry), dc0 = dv[0] + (dw[1] * rz - dw[2] * ry);
+          const V2 kom = {om[0] * rz, om[0] * ry}, kdw = {dw[0] * rz, dw[0] * ry};
+          const V2 yz = {ry, rz}, ryy = {ry, ry}, rzz = {rz, rz};
+          for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
+            const double rx = x + o.x - bx.cen[0];
+            double w;
+            std::size_t ms = g;
+            if (sh != shb.end() && sh->node == g) {
+              w = sh->w;
+              ms = sh->slot;
+              ++sh;
+            } else {
+              w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
+            }
+            const V2 x1 = {rx, 1.0};
+            n0 += x1;
+            nyz += yz;
+            if (w == 0.0) continue;    // not forced: no weight (gas, solid) or weight 0
+            const V2 ww = {w, w};
+            w0 += ww * x1;
+            wyz += ww * yz;
+            const double *mc = P + 8 * ms + 4;    // rho, u_f
+            const double wr = w * mc[0];
+            const V2 wr2 = {wr, wr}, rxx = {rx, rx};
+            // (omega x r)_y,z = (om2 rx - om0 rz, om0 ry - om1 rx)
+            const V2 pr = om21 * rxx;
+            const V2 c12 = __builtin_shufflevector(pr, kom, 0, 3) - __builtin_shufflevector(kom, pr, 0, 3);
+            const V2 u12 = {mc[2], mc[3]};
+            const double f0 = wr * (mc[1] - vc0);
+            const V2 f12 = wr2 * (u12 - (v12 + c12)), ff0 = {f0, f0};
+            fs += f12;
+            ss00 -= rx * f0;
+            const V2 pyz0 = yz * ff0, px = rxx * f12;
+            sc0 -= pyz0;
+            s0 -= px;
+            s1 -= ryy * f12;
+            s2 -= rzz * f12;
+            // torque_y,z += (rz f0 - rx f2, rx f1 - ry f0)
+            t12 += __builtin_shufflevector(pyz0, px, 1, 2) - __builtin_shufflevector(px, pyz0, 1, 2);
+            V2 fi12 = zero;
+            double fi0 = 0.0;
+            if (Interior) {
+              const V2 pd = dw21 * rxx;
+              const V2 ci12 = __builtin_shufflevector(pd, kdw, 0, 3) - __builtin_shufflevector(kdw, pd, 0, 3);
+              fi0 = wr * dc0;
+              fi12 = wr2 * (dv12 + ci12);
+              fis += fi12;
+              const V2 fff0 = {fi0, fi0};
+              const V2 qyz0 = yz * fff0, qx = rxx * fi12;
+              ti12 += __builtin_shufflevector(qyz0, qx, 1, 2) - __builtin_shufflevector(qx, qyz0, 1, 2);
+            }
+            const V2 f0i0 = {f0, fi0};
+            a0 += f0i0;
+            // (ts0, ti0) += ry (f2, fi2) - rz (f1, fi1)
+            tt0 += ryy * __builtin_shufflevector(f12, fi12, 1, 3) - rzz * __builtin_shufflevector(f12, fi12, 0, 2);
+          }
+        }
+    }
   }
-  if (interior)
-    walk([&](double rx, double ry, double rz, double w, const double *mc) {
-      if (!mc) return;
-      // The rigid-body velocity change of this node's slaved fluid, u_p(r) - u_p^prev(r).
-      const Eigen::Vector3d r(rx, ry, rz);
-      const Eigen::Vector3d fi = w * mc[0] * (dv + dw.cross(r));
-      inner.force += fi;
-      inner.torque += r.cross(fi);
-    });
-  walk([&](double rx, double ry, double rz, double w, const double *mc) {
-    im.nodes += 1.0;
-    im.r[0] += rx;
-    im.r[1] += ry;
-    im.r[2] += rz;
-    if (!mc) return;    // not forced: no weight (gas, solid) or weight 0
-    im.weight += w;
-    im.weighted_r[0] += w * rx;
-    im.weighted_r[1] += w * ry;
-    im.weighted_r[2] += w * rz;
-  });
-  loads_[k] = load;
-  stresslets_[k] = st;
-  interior_[k] = inner;
-  immersion_[k] = im;
+  SphereLoad &load = loads_[k], &inner = interior_[k];
+  SphereStresslet &st = stresslets_[k];
+  SphereImmersion &im = immersion_[k];
+  load.force = Eigen::Vector3d(a0[0], fs[0], fs[1]);
+  load.torque = Eigen::Vector3d(tt0[0], t12[0], t12[1]);
+  st.s << ss00, s0[0], s0[1], sc0[0], s1[0], s1[1], sc0[1], s2[0], s2[1];
+  inner.force = Interior ? Eigen::Vector3d(a0[1], fis[0], fis[1]) : Eigen::Vector3d::Zero();
+  inner.torque = Interior ? Eigen::Vector3d(tt0[1], ti12[0], ti12[1]) : Eigen::Vector3d::Zero();
+  im.nodes = n0[1];
+  im.weight = w0[1];
+  im.r = Eigen::Vector3d(n0[0], nyz[0], nyz[1]);
+  im.weighted_r = Eigen::Vector3d(w0[0], wyz[0], wyz[1]);
 }
 
 }    // namespace lbfs
