@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -23,6 +24,26 @@ using namespace d3q19;
 // Each unit's own copy (internal linkage), as when the three were one file.
 namespace {
 
+// c.x = cx x + cy y + cz z, left to right, with the terms of zero components left out: the
+// compiler must keep a product 0 * x (it is -0 or NaN for some x), and after unrolling the
+// collision's components are constants, so this drops 48 of its ~300 operations per cell. The
+// result is that of the full sum but for the sign of an exact zero.
+template <class T> inline T cdot(int cx, int cy, int cz, const T &x, const T &y, const T &z)
+{
+  if (cx) {
+    T r = double(cx) * x;
+    if (cy) r = r + double(cy) * y;
+    if (cz) r = r + double(cz) * z;
+    return r;
+  }
+  if (cy) {
+    T r = double(cy) * y;
+    if (cz) r = r + double(cz) * z;
+    return r;
+  }
+  return double(cz) * z;
+}
+
 // TRT collision with Guo forcing, pair-wise over opposite directions; BGK is wp == wm.
 // u must already contain the F/2 shift.
 // T is double or a GCC vector of doubles (the explicit-SIMD fast path); scalars broadcast.
@@ -34,9 +55,8 @@ inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, 
   const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
 #pragma GCC unroll 9
   for (int k = 1; k < kQ; k += 2) {
-    const double cx = kCx[k], cy = kCy[k], cz = kCz[k];
-    const T cu = cx * ux + cy * uy + cz * uz;
-    const T cf = cx * fx + cy * fy + cz * fz;
+    const T cu = cdot(kCx[k], kCy[k], kCz[k], ux, uy, uz);
+    const T cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
     const double w = kW[k];
     const T fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
     const T eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
@@ -124,6 +144,35 @@ inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const
   return ux * ux + uy * uy + uz * uz;
 }
 
+// The same collision on departures s_i = f_i - w_i (float storage, fast rows), with
+// drho = rho - 1 = sum s_i: the weights cancel from the differences, so no w_i is added on load
+// or subtracted on store (38 operations per cell). The symmetric equilibrium's departure is
+// w (drho + rho (4.5 (c.u)^2 - 1.5 u^2)). s[0] is left for the store, which closes the balance
+// on the rounded values (fast_row). Returns |u|^2.
+inline V collide_departures(V s[kQ], V rho, V drho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p)
+{
+  const V inv = 1.0 / rho;
+  const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
+  const V uu = ux * ux + uy * uy + uz * uz;
+  const V uf = ux * fx + uy * fy + uz * fz;
+  const double wp = p.omega_plus, wm = p.omega_minus;
+  const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
+#pragma GCC unroll 9
+  for (int k = 1; k < kQ; k += 2) {
+    const V cu = cdot(kCx[k], kCy[k], kCz[k], ux, uy, uz);
+    const V cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
+    const double w = kW[k];
+    const V sp = 0.5 * (s[k] + s[k + 1]), sm = 0.5 * (s[k] - s[k + 1]);
+    const V eqp = w * (drho + rho * (4.5 * cu * cu - 1.5 * uu));
+    const V eqm = w * rho * 3.0 * cu;
+    const V dp = wp * (eqp - sp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
+    const V dm = wm * (eqm - sm) + km * w * 3.0 * cf;
+    s[k] += dp + dm;
+    s[k + 1] += dp - dm;
+  }
+  return uu;
+}
+
 // Direct forcing of one cell (or kW8 lanes) inside the collision: with A = sum of the node
 // weights and B = sum of w u_p of the particles covering it (the cell's Block::df_pool slot), u_f
 // the velocity of the collision without the particles, the particles get w rho (u_f - u_p) each
@@ -157,16 +206,46 @@ inline bool is_box_wall_type(std::uint8_t t) { return t == kNoSlipWall || t == k
 
 }    // namespace
 
-// kernels_links.cpp
+// PDF values of the array a (storage type S: Block::pdf_data) in double, by direction i and cell c.
+template <class S> inline double load_pdf(const S *a, std::size_t n, int i, std::size_t c)
+{
+  return PdfCodec<S>::load(a[i * n + c], i);
+}
+template <class S> inline void store_pdf(S *a, std::size_t n, int i, std::size_t c, double v)
+{
+  a[i * n + c] = PdfCodec<S>::store(v, i);
+}
+// The post-collision values f of cell c into the array out. Float storage rounds each departure
+// f_i - w_i; the rest population takes the rounding of the other 18 (fast_row does the same per
+// lane), so that the stored values still sum to the cell's density up to the rounding of that
+// one value: collide() closes the balance the same way in double.
+template <class S> inline void store_cell(S *out, std::size_t n, std::size_t c, const double f[kQ])
+{
+  if constexpr (std::is_same_v<S, double>) {
+    for (int i = 0; i < kQ; ++i) out[i * n + c] = f[i];
+  } else {
+    double r = f[0] - kW[0];
+    for (int i = 1; i < kQ; ++i) {
+      const double d = f[i] - kW[i];
+      const S v = static_cast<S>(d);
+      out[i * n + c] = v;
+      r += d - static_cast<double>(v);
+    }
+    out[c] = static_cast<S>(r);
+  }
+}
+
+// kernels_links.cpp (instantiated for S = double and float)
 // Lists every link from a box-wall ghost cell into the block (Block::wall_links).
 void build_wall_links(Block &b);
 // Prefills the box-wall ghost slots that the fluid cells of row ri pull from; adds the links'
 // momentum to ff (this row's face forces). Returns whether the row has any such link.
-bool prefill_row_walls(Block &b, double *a, std::size_t ri, const KernelParams &p, double ff[18]);
+template <class S> bool prefill_row_walls(Block &b, S *a, std::size_t ri, const KernelParams &p, double ff[18]);
 // Stream-collide of one liquid or interface cell c (local lx, ly, lz) whose neighbours are of
 // any kind, link by link.
-void general_cell(Block &b, const double *a, double *out, std::size_t c, int lx, int ly, int lz,
-                  const KernelParams &p, KernelStats &st);
+template <class S>
+void general_cell(Block &b, const S *a, S *out, std::size_t c, int lx, int ly, int lz, const KernelParams &p,
+                  KernelStats &st);
 
 // kernels_pair.cpp
 bool pair_step_applies(const Block &b);
