@@ -199,6 +199,8 @@ TEST(FixLBFreeSurface, AddedMassStartOfDenseSphere)
 // restart carries everything (precision double: bitwise; float: see below).
 void restart_matches_uninterrupted(const std::string &precision)
 {
+  // Files of their own: ctest runs the double and the float case side by side in this folder.
+  auto file = [&](const char *what) { return std::string(what) + "_" + precision + ".restart"; };
   const std::vector<std::string> setup = {
       "create_atoms 1 single 2.1 2.05 2.6", "set atom 1 diameter 1.6 density 3.0", "group imp id 1",
       "fix g imp gravity 20 vector 0 0 -1", "fix nve imp nve/sphere"};
@@ -212,7 +214,7 @@ void restart_matches_uninterrupted(const std::string &precision)
     a.cmds(setup);
     a.cmd(fix);
     a.cmd("run 200");
-    a.cmd("write_restart ref.restart");
+    a.cmd("write_restart " + file("ref"));
     for (int i = 1; i <= 29; ++i) out_a.push_back(a.fixv("lb", i));
   }
   {
@@ -222,22 +224,22 @@ void restart_matches_uninterrupted(const std::string &precision)
     b.cmd(fix);
     b.cmd("run 60");
     b.cmd("run 40");
-    b.cmd("write_restart half.restart");
+    b.cmd("write_restart " + file("half"));
     for (int i = 1; i <= 29; ++i) out_half.push_back(b.fixv("lb", i));
   }
   {
     Instance c;
-    c.cmd("read_restart half.restart");
+    c.cmd("read_restart " + file("half"));
     c.cmd(fix);
     c.cmd("fix g imp gravity 20 vector 0 0 -1");
     c.cmd("fix nve imp nve/sphere");
     c.cmd("run 0 post no");
     for (int i = 1; i <= 29; ++i) EXPECT_EQ(c.fixv("lb", i), out_half[i - 1]) << "output " << i;
     c.cmd("run 100");
-    c.cmd("write_restart cont.restart");
+    c.cmd("write_restart " + file("cont"));
     for (int i = 1; i <= 29; ++i) out_b.push_back(c.fixv("lb", i));
   }
-  const std::vector<double> ra = fluid_record("ref.restart"), rb = fluid_record("cont.restart");
+  const std::vector<double> ra = fluid_record(file("ref")), rb = fluid_record(file("cont"));
   ASSERT_FALSE(ra.empty());
   ASSERT_EQ(ra.size(), rb.size());
   double dmax = 0.0;
