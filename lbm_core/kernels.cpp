@@ -74,9 +74,9 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
       if constexpr (kFloat) {
 #pragma GCC unroll 19
         for (int i = 0; i < kQ; ++i) {
-          VF t;
+          VF t;    // departures: f holds s_i = f_i - w_i (collide<true>)
           __builtin_memcpy(&t, src[i] + x0, sizeof(VF));
-          f[i] = __builtin_convertvector(t, V) + kW[i];
+          f[i] = __builtin_convertvector(t, V);
         }
       } else {
 #pragma GCC unroll 19
@@ -84,15 +84,20 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
       }
     } else {
       for (int i = 0; i < kQ; ++i) {
-        f[i] = V{} + kW[i];    // padding lanes: fluid at rest, rho = 1 (no division by 0)
-        if constexpr (kFloat)
-          for (int l = 0; l < len; ++l) f[i][l] = PdfCodec<float>::load(src[i][x0 + l], i);
-        else
+        // padding lanes: fluid at rest, rho = 1 (no division by 0)
+        if constexpr (kFloat) {
+          f[i] = V{} + 0.0;
+          for (int l = 0; l < len; ++l) f[i][l] = src[i][x0 + l];
+        } else {
+          f[i] = V{} + kW[i];
           load_lanes(f[i], src[i] + x0, len);
+        }
       }
     }
     V rho, jx, jy, jz;
-    moments(f, rho, jx, jy, jz);
+    moments(f, rho, jx, jy, jz);    // float: of the departures, rho - 1 and j (sum c_i w_i = 0)
+    const V drho = rho;
+    if constexpr (kFloat) rho = drho + 1.0;
     V fx = V{} + p.force[0], fy = V{} + p.force[1], fz = V{} + p.force[2];
     if (kNodeForce) {
       V t[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0};
@@ -105,8 +110,8 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
     }
     if (kDF) {
       // The slots of the cells two vectors on: a row's nodes sit in runs of their particles'
-      // slots (a new run per particle), each run's first line a cache miss the loop would wait
-      // on (a slot is one 64-byte line).
+      // slots (a new run per particle), each slot a 64-byte line the loop would otherwise wait
+      // on (measured on the N = 2000 job: 10 % of the step without it).
       if (x0 + 3 * kW8 <= nx)
         for (int l = 0; l < kW8; ++l)
           if (const std::int32_t s = dfs[x0 + 2 * kW8 + l]) __builtin_prefetch(pool + 8 * (static_cast<std::size_t>(s) - 1), 1, 3);
@@ -126,20 +131,22 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
             for (int k = 0; k < 4; ++k) pool[8 * (static_cast<std::size_t>(s) - 1) + 4 + k] = mom[k][l];
       }
     }
-    const V u2 = collide_lanes(f, rho, jx, jy, jz, fx, fy, fz, p);
-    // What is stored: f itself, or the rounded departures with the rest population taking the
-    // others' rounding (store_cell's rule), each vector written as soon as it is known.
+    const V u2 = collide_lanes<kFloat>(f, rho, jx, jy, jz, fx, fy, fz, p, drho);
+    // What is stored: f itself, or the rounded departures with the rest population last, the
+    // density's departure less the other 18 as rounded (store_cell's rule); each vector is
+    // written as soon as it is known.
     auto put_all = [&](auto &&put) {
       if constexpr (kFloat) {
-        V r = f[0] - kW[0];
-#pragma GCC unroll 18
-        for (int i = 1; i < kQ; ++i) {
-          const V d = f[i] - kW[i];
-          const VF v = __builtin_convertvector(d, VF);
+        VF v = __builtin_convertvector(f[1], VF);
+        put(1, v);
+        V others = __builtin_convertvector(v, V);
+#pragma GCC unroll 17
+        for (int i = 2; i < kQ; ++i) {
+          v = __builtin_convertvector(f[i], VF);
           put(i, v);
-          r += d - __builtin_convertvector(v, V);
+          others += __builtin_convertvector(v, V);
         }
-        put(0, __builtin_convertvector(r, VF));
+        put(0, __builtin_convertvector(drho - others, VF));
       } else {
 #pragma GCC unroll 19
         for (int i = 0; i < kQ; ++i) put(i, f[i]);

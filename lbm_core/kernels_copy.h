@@ -47,8 +47,12 @@ template <class T> inline T cdot(int cx, int cy, int cz, const T &x, const T &y,
 // TRT collision with Guo forcing, pair-wise over opposite directions; BGK is wp == wm.
 // u must already contain the F/2 shift.
 // T is double or a GCC vector of doubles (the explicit-SIMD fast path); scalars broadcast.
-template <class T>
-inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, double wm)
+// kDepartures (float storage, fast rows): f holds s_i = f_i - w_i and drho = rho - 1 = sum s_i;
+// the weights cancel from the differences, so no w_i is added on load or taken off on store, the
+// symmetric equilibrium's departure is w (drho + rho (4.5 (c.u)^2 - 1.5 u^2)), and f[0] is left
+// for the store, which closes the balance on the rounded values (fast_row).
+template <bool kDepartures = false, class T>
+inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, double wm, T drho = T{})
 {
   const T uu = ux * ux + uy * uy + uz * uz;
   const T uf = ux * fx + uy * fy + uz * fz;
@@ -59,20 +63,26 @@ inline void collide(T *f, T rho, T ux, T uy, T uz, T fx, T fy, T fz, double wp, 
     const T cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
     const double w = kW[k];
     const T fp = 0.5 * (f[k] + f[k + 1]), fm = 0.5 * (f[k] - f[k + 1]);
-    const T eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+    T eqp;
+    if constexpr (kDepartures)
+      eqp = w * (drho + rho * (4.5 * cu * cu - 1.5 * uu));
+    else
+      eqp = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
     const T eqm = w * rho * 3.0 * cu;
     const T dp = wp * (eqp - fp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
     const T dm = wm * (eqm - fm) + km * w * 3.0 * cf;
     f[k] += dp + dm;
     f[k + 1] += dp - dm;
   }
-  // The rest population closes the mass balance: collision conserves rho exactly in exact
-  // arithmetic; taking f0 = rho - sum(others) keeps the rounding of a steady state from
-  // adding up step after step (it otherwise drifts ~1e-16 relative per step).
-  T others = f[1];
+  if constexpr (!kDepartures) {
+    // The rest population closes the mass balance: collision conserves rho exactly in exact
+    // arithmetic; taking f0 = rho - sum(others) keeps the rounding of a steady state from
+    // adding up step after step (it otherwise drifts ~1e-16 relative per step).
+    T others = f[1];
 #pragma GCC unroll 17
-  for (int k = 2; k < kQ; ++k) others += f[k];
-  f[0] = rho - others;
+    for (int k = 2; k < kQ; ++k) others += f[k];
+    f[0] = rho - others;
+  }
 }
 
 #if LBFS_SIMD_LEVEL >= 2
@@ -135,42 +145,15 @@ inline void moments(const V f[kQ], V &rho, V &jx, V &jy, V &jz)
   }
 }
 
-// Velocity with the F/2 shift and the collision of kW8 cells; returns |u|^2.
-inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p)
+// Velocity with the F/2 shift and the collision of kW8 cells (on departures: collide); returns
+// |u|^2.
+template <bool kDepartures = false>
+inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p, V drho = V{})
 {
   const V inv = 1.0 / rho;
   const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
-  collide(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus);
+  collide<kDepartures>(f, rho, ux, uy, uz, fx, fy, fz, p.omega_plus, p.omega_minus, drho);
   return ux * ux + uy * uy + uz * uz;
-}
-
-// The same collision on departures s_i = f_i - w_i (float storage, fast rows), with
-// drho = rho - 1 = sum s_i: the weights cancel from the differences, so no w_i is added on load
-// or subtracted on store (38 operations per cell). The symmetric equilibrium's departure is
-// w (drho + rho (4.5 (c.u)^2 - 1.5 u^2)). s[0] is left for the store, which closes the balance
-// on the rounded values (fast_row). Returns |u|^2.
-inline V collide_departures(V s[kQ], V rho, V drho, V jx, V jy, V jz, V fx, V fy, V fz, const KernelParams &p)
-{
-  const V inv = 1.0 / rho;
-  const V ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
-  const V uu = ux * ux + uy * uy + uz * uz;
-  const V uf = ux * fx + uy * fy + uz * fz;
-  const double wp = p.omega_plus, wm = p.omega_minus;
-  const double kp = 1.0 - 0.5 * wp, km = 1.0 - 0.5 * wm;
-#pragma GCC unroll 9
-  for (int k = 1; k < kQ; k += 2) {
-    const V cu = cdot(kCx[k], kCy[k], kCz[k], ux, uy, uz);
-    const V cf = cdot(kCx[k], kCy[k], kCz[k], fx, fy, fz);
-    const double w = kW[k];
-    const V sp = 0.5 * (s[k] + s[k + 1]), sm = 0.5 * (s[k] - s[k + 1]);
-    const V eqp = w * (drho + rho * (4.5 * cu * cu - 1.5 * uu));
-    const V eqm = w * rho * 3.0 * cu;
-    const V dp = wp * (eqp - sp) + kp * w * (9.0 * cu * cf - 3.0 * uf);
-    const V dm = wm * (eqm - sm) + km * w * 3.0 * cf;
-    s[k] += dp + dm;
-    s[k + 1] += dp - dm;
-  }
-  return uu;
 }
 
 // Direct forcing of one cell (or kW8 lanes) inside the collision: with A = sum of the node
@@ -215,23 +198,23 @@ template <class S> inline void store_pdf(S *a, std::size_t n, int i, std::size_t
 {
   a[i * n + c] = PdfCodec<S>::store(v, i);
 }
-// The post-collision values f of cell c into the array out. Float storage rounds each departure
-// f_i - w_i; the rest population takes the rounding of the other 18 (fast_row does the same per
-// lane), so that the stored values still sum to the cell's density up to the rounding of that
-// one value: collide() closes the balance the same way in double.
-template <class S> inline void store_cell(S *out, std::size_t n, std::size_t c, const double f[kQ])
+// The post-collision values f of cell c (density rho) into the array out. Float storage rounds
+// each departure f_i - w_i and stores the rest population last: the density's departure less the
+// other 18 as rounded, so that the stored values still sum to the density but for the rounding
+// of that one value (fast_row's put_all, the same rule per lane). collide() closes the balance
+// the same way in double.
+template <class S> inline void store_cell(S *out, std::size_t n, std::size_t c, const double f[kQ], double rho)
 {
   if constexpr (std::is_same_v<S, double>) {
     for (int i = 0; i < kQ; ++i) out[i * n + c] = f[i];
   } else {
-    double r = f[0] - kW[0];
+    double others = 0.0;
     for (int i = 1; i < kQ; ++i) {
-      const double d = f[i] - kW[i];
-      const S v = static_cast<S>(d);
+      const S v = static_cast<S>(f[i] - kW[i]);
       out[i * n + c] = v;
-      r += d - static_cast<double>(v);
+      others += static_cast<double>(v);
     }
-    out[c] = static_cast<S>(r);
+    out[c] = static_cast<S>((rho - 1.0) - others);
   }
 }
 

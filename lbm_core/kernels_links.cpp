@@ -355,7 +355,7 @@ void general_cell(Block &b, const S *a, S *out, std::size_t c, int lx, int ly, i
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,
                uz = (j[2] + 0.5 * F[2]) * inv;
   collide(f, rho, ux, uy, uz, F[0], F[1], F[2], p.omega_plus, p.omega_minus);
-  store_cell(out, n, c, f);
+  store_cell(out, n, c, f, rho);
   const double u2 = ux * ux + uy * uy + uz * uz;
   st.umax2 = std::max(st.umax2, u2);
   if (!std::isfinite(rho) || !std::isfinite(u2) || !(rho > 0.0)) st.non_finite = true;

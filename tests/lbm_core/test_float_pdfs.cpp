@@ -10,8 +10,6 @@
 
 #include <cstdio>
 
-#include <omp.h>
-
 namespace lbfs {
 namespace {
 
@@ -156,42 +154,6 @@ TEST(FloatPdfs, DamBreakFrontAsInDouble)
   EXPECT_LT(worst_mm, 0.10);
   EXPECT_LT(worst_dz, 1.0 / 16);
   EXPECT_LT(f.mass_drift, float_mass_bound(f.steps));    // as SloshingConservesMass
-}
-
-TEST(FloatPdfs, FieldsIndependentOfThreadCount)
-{
-  // As Decomposition.FieldsIndependentOfThreadCount: rows write disjoint cells, sums in row
-  // order, so 1 and 2 threads give the same floats.
-  auto run = [](int threads) {
-    omp_set_num_threads(threads);
-    FluidParams p;
-    p.tau = 0.55;
-    p.gravity = {0.0, 0.0, -1e-4};
-    p.precision = PdfPrecision::kFloat;
-    auto fluid = Fluid::make_local(box(48, 32, 28, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip), p);
-    fluid->initialize([](Int3 c) {
-      CellInit ci;
-      ci.type = (c.x < 20 && c.z < 20 - (c.y % 4)) ? kLiquid : kGas;
-      return ci;
-    });
-    FreeSurfaceStepper st(*fluid);
-    for (int s = 0; s < 60; ++s) st.step();
-    std::vector<CellSample> out;
-    fluid->for_each_cell([&](Int3, const CellSample &s) { out.push_back(s); });
-    return out;
-  };
-  const int saved = omp_get_max_threads();
-  const auto a = run(1), b = run(2);
-  omp_set_num_threads(saved);
-  ASSERT_EQ(a.size(), b.size());
-  double dmax = 0.0;
-  int type_diff = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    type_diff += a[k].type != b[k].type;
-    dmax = std::max({dmax, std::abs(a[k].rho - b[k].rho), std::abs(a[k].fill - b[k].fill), std::abs(a[k].u[2] - b[k].u[2])});
-  }
-  EXPECT_EQ(type_diff, 0);
-  EXPECT_LT(dmax, 1e-13);    // the pool share is the only order-dependent sum
 }
 
 }    // namespace

@@ -302,10 +302,12 @@ namespace {
 TEST(Decomposition, FieldsIndependentOfThreadCount)
 {
   // A block above the OpenMP threshold (kOmpMinCells) run with 1 and 2 threads: the sweeps
-  // write disjoint cells and gather in a fixed order, so the fields must be identical.
-  auto run = [](int threads) {
+  // write disjoint cells and gather in a fixed order, so the fields must be identical; in both
+  // PDF precisions (float: the same floats).
+  auto run = [](int threads, PdfPrecision prec) {
     omp_set_num_threads(threads);
     FluidParams p;
+    p.precision = prec;
     p.tau = 0.55;
     p.gravity = {0.0, 0.0, -1e-4};
     auto fluid = Fluid::make_local(test::box(48, 32, 28, FaceType::kNoSlip, FaceType::kPeriodic, FaceType::kNoSlip), p);
@@ -321,19 +323,22 @@ TEST(Decomposition, FieldsIndependentOfThreadCount)
     return out;
   };
   const int saved = omp_get_max_threads();
-  const auto a = run(1);
-  const auto b = run(2);
-  omp_set_num_threads(saved);
-  ASSERT_EQ(a.size(), b.size());
-  double dmax = 0.0;
-  int type_diff = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    type_diff += a[k].type != b[k].type;
-    dmax = std::max({dmax, std::abs(a[k].rho - b[k].rho), std::abs(a[k].fill - b[k].fill), std::abs(a[k].u[2] - b[k].u[2])});
+  for (PdfPrecision prec : {PdfPrecision::kDouble, PdfPrecision::kFloat}) {
+    const auto a = run(1, prec);
+    const auto b = run(2, prec);
+    ASSERT_EQ(a.size(), b.size());
+    double dmax = 0.0;
+    int type_diff = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      type_diff += a[k].type != b[k].type;
+      dmax = std::max({dmax, std::abs(a[k].rho - b[k].rho), std::abs(a[k].fill - b[k].fill), std::abs(a[k].u[2] - b[k].u[2])});
+    }
+    std::printf("[ measured ] 1 vs 2 threads (%s PDFs): %d type differences, max field difference %.2e\n",
+                prec == PdfPrecision::kFloat ? "float" : "double", type_diff, dmax);
+    EXPECT_EQ(type_diff, 0);
+    EXPECT_LT(dmax, 1e-13);    // the pool share is the only order-dependent sum
   }
-  std::printf("[ measured ] 1 vs 2 threads: %d type differences, max field difference %.2e\n", type_diff, dmax);
-  EXPECT_EQ(type_diff, 0);
-  EXPECT_LT(dmax, 1e-13);    // the pool share is the only order-dependent sum
+  omp_set_num_threads(saved);
 }
 
 }    // namespace
