@@ -13,6 +13,7 @@ add_library(lbm_core STATIC
   vtk_writer.cpp
   halo_exchange_mpi.cpp
   particles_moving_spheres.cpp
+  particles_moving_spheres_loads.cpp
   particles_direct_forcing.cpp
 )
 # the stream-collide kernels, once per SIMD level (lbm_core/simd.h)
