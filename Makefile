@@ -6,7 +6,7 @@ WERROR  ?= $(if $(CI),ON,OFF)
 CMAKE_FLAGS ?=
 PY      := /usr/bin/python3
 
-.PHONY: all deps configure build test test-long test-all example bench stock format clean
+.PHONY: all deps configure build test test-long test-all example figures bench stock format clean
 
 all: build
 
@@ -35,6 +35,12 @@ test-all: build stock
 # The main job (see README.md).
 example: build
 	bash examples/run.sh $(BUILD)
+
+# Every paper figure of the study from the committed results (examples/impact/results) into
+# out/figures (docs/tools.md, "The study's figures"); RESULTS=dir for your own runs.
+RESULTS ?= examples/impact/results
+figures: deps
+	$(PY) tools/study_figures.py --results $(RESULTS) -o out/figures
 
 bench: build
 	bash bench/run.sh $(BUILD)

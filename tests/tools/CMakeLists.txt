@@ -5,7 +5,7 @@ if(NOT LBFS_DEBIAN_PYTHON)
   message(STATUS "tests/tools: /usr/bin/python3 not found, analysis tool tests skipped")
   return()
 endif()
-foreach(t help fig2_fig3 fig4_fit fig5_phase fig6b_impulse figB_collapse sweep_stub voronoi fig7_maps
+foreach(t help fig2_fig3 fig4_fit fig5_phase fig6b_impulse figB_collapse sweep_stub voronoi fig7_maps study_figures
           scaling_model)
   add_test(NAME tools_${t} COMMAND ${LBFS_DEBIAN_PYTHON} ${here}/test_${t}.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -7,7 +7,7 @@ import sys
 here = os.path.dirname(os.path.abspath(__file__))
 TOOLS = ["fig2_trajectories.py", "fig3_forces.py", "fig4_hertz_fit.py", "fig5_phase.py",
          "fig6b_impulse.py", "figB_size_collapse.py", "lbfs_sweep.py", "fig7_maps.py",
-         "lbfs_voronoi.py", "lbfs_scaling_model.py"]
+         "lbfs_voronoi.py", "lbfs_scaling_model.py", "study_figures.py"]
 
 
 def main():
