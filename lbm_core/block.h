@@ -165,18 +165,20 @@ class Block {
   std::vector<double> solid_force;
   // Direct forcing, applied inside the stream-collide kernel (particles_direct_forcing.h), stored
   // only for the forced nodes: df_slot (ncells) is 0 where no particle covers the cell, else
-  // 1 + the cell's slot in df_pool, which holds 8 doubles per slot: A = sum of the node weights w
-  // of the particles covering it (> 0), B = sum of w u_p (3), written before the kernel; then rho
-  // and the velocity u_f the collision would see without the particles (3), written by the
-  // kernel. A node's data is one 64-byte line; the kernel reads a 4-byte stream for every cell.
-  // Slots are rebuilt by DirectForcing every step and stay valid until its next call. Empty until
-  // enabled.
+  // 1 + the cell's slot in df_pool, which holds kDfSlot = 4 doubles per slot: A = sum of the node
+  // weights w of the particles covering it (> 0) and B = sum of w u_p (3), written before the
+  // kernel, which reads them and overwrites them with rho and the velocity u_f the collision
+  // would see without the particles (3). Half a 64-byte line per node (the node's own weight,
+  // which the loads need, is its cell's: recomputed from flags and fill, which the kernel leaves
+  // alone); the kernel reads a 4-byte stream for every cell. Slots are rebuilt by DirectForcing
+  // every step and stay valid until its next call. Empty until enabled.
+  static constexpr std::size_t kDfSlot = 4;
   std::vector<std::int32_t> df_slot;
   std::vector<double> df_pool;
-  // The 8 pool values of cell n, or nullptr where no particle covers it (or not enabled).
+  // The kDfSlot pool values of cell n, or nullptr where no particle covers it (or not enabled).
   const double *df_node(std::size_t n) const
   {
-    return df_slot.empty() || df_slot[n] == 0 ? nullptr : df_pool.data() + 8 * (static_cast<std::size_t>(df_slot[n]) - 1);
+    return df_slot.empty() || df_slot[n] == 0 ? nullptr : df_pool.data() + kDfSlot * (static_cast<std::size_t>(df_slot[n]) - 1);
   }
 
   // Links from box-wall ghost cells into this block (source s, receiver c, direction i; for free

@@ -195,9 +195,11 @@ CellSample Fluid::sample(const Block &b, std::size_t c) const
     // The stored PDFs are post-collision: their momentum is rho u + F/2.
     double F = params_.rho0 * params_.gravity[d] * wf;
     if (!b.node_force.empty()) F += b.node_force[d * n + c];
-    // Direct forcing's reaction of the last step, as the kernel applied it.
-    if (const double *q = b.df_node(c)) F -= q[4] * (q[0] * q[5 + d] - q[1 + d]);
     s.u[d] = (j[d] - 0.5 * F) / r;
+    // Direct forcing's reaction R of the last step, as the kernel applied it: its slot holds
+    // the velocity u_f the collision had without it, the stored momentum is rho u_f + R + F/2
+    // and the collision's velocity u_f + R/(2 rho), the mean of u_f and (j - F/2)/rho.
+    if (const double *q = b.df_node(c)) s.u[d] = 0.5 * (s.u[d] + q[1 + d]);
   }
   return s;
 }

@@ -45,7 +45,8 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
   const double *nfy = kNodeForce ? nf + n + base : nullptr;
   const double *nfz = kNodeForce ? nf + 2 * n + base : nullptr;
   const std::int32_t *dfs = kDF ? b.df_slot.data() + base : nullptr;
-  double *pool = kDF ? const_cast<double *>(b.df_pool.data()) : nullptr;    // cell slot s: pool + 8 (s - 1)
+  double *pool = kDF ? const_cast<double *>(b.df_pool.data()) : nullptr;    // cell slot s: pool + kDfSlot (s - 1)
+  constexpr std::size_t kSlot = Block::kDfSlot;
   double m = 0.0, um = 0.0;
   // Explicit SIMD: the 19 PDFs of kW8 cells stay in registers (GCC's own vectorisation of a
   // scalar loop kept f[] in memory and ran at less than half this speed). A partial last
@@ -110,25 +111,25 @@ void fast_row(const Block &b, const S *a, S *out, std::size_t base, int nx,
     }
     if (kDF) {
       // The slots of the cells two vectors on: a row's nodes sit in runs of their particles'
-      // slots (a new run per particle), each slot a 64-byte line the loop would otherwise wait
-      // on (measured on the N = 2000 job: 10 % of the step without it).
+      // slots (a new run per particle), two slots per 64-byte line, lines the loop would otherwise
+      // wait on (measured on the N = 2000 job: 10 % of the step without it).
       if (x0 + 3 * kW8 <= nx)
         for (int l = 0; l < kW8; ++l)
-          if (const std::int32_t s = dfs[x0 + 2 * kW8 + l]) __builtin_prefetch(pool + 8 * (static_cast<std::size_t>(s) - 1), 1, 3);
+          if (const std::int32_t s = dfs[x0 + 2 * kW8 + l]) __builtin_prefetch(pool + kSlot * (static_cast<std::size_t>(s) - 1), 1, 3);
       bool any = false;
       for (int l = 0; l < len; ++l) any = any || dfs[x0 + l] != 0;
       if (any) {    // most vectors hold no particle node; lanes without one get A = B = 0
         V A = V{} + 0.0, B[3] = {V{} + 0.0, V{} + 0.0, V{} + 0.0}, mom[4];
         for (int l = 0; l < len; ++l)
           if (const std::int32_t s = dfs[x0 + l]) {
-            const double *q = pool + 8 * (static_cast<std::size_t>(s) - 1);
+            const double *q = pool + kSlot * (static_cast<std::size_t>(s) - 1);
             A[l] = q[0];
             for (int d = 0; d < 3; ++d) B[d][l] = q[1 + d];
           }
         direct_forcing(rho, jx, jy, jz, fx, fy, fz, A, B[0], B[1], B[2], mom);
         for (int l = 0; l < len; ++l)
           if (const std::int32_t s = dfs[x0 + l])
-            for (int k = 0; k < 4; ++k) pool[8 * (static_cast<std::size_t>(s) - 1) + 4 + k] = mom[k][l];
+            for (int k = 0; k < 4; ++k) pool[kSlot * (static_cast<std::size_t>(s) - 1) + k] = mom[k][l];    // over A, B
       }
     }
     const V u2 = collide_lanes<kFloat>(f, rho, jx, jy, jz, fx, fy, fz, p, drho);

@@ -160,7 +160,7 @@ inline V collide_lanes(V f[kQ], V rho, V jx, V jy, V jz, V fx, V fy, V fz, const
 // weights and B = sum of w u_p of the particles covering it (the cell's Block::df_pool slot), u_f
 // the velocity of the collision without the particles, the particles get w rho (u_f - u_p) each
 // and the fluid the reaction -rho (A u_f - B) (particles_direct_forcing.h). Returns rho, u_f in
-// mom (stored in the slot).
+// mom (stored in the slot, over A and B).
 // Lanes with A = 0 get a reaction of exactly +-0, so their force is unchanged bit for bit.
 template <class T>
 inline void direct_forcing(T rho, T jx, T jy, T jz, T &fx, T &fy, T &fz, T A, T bx, T by, T bz, T mom[4])

@@ -349,7 +349,7 @@ void general_cell(Block &b, const S *a, S *out, std::size_t c, int lx, int ly, i
   if (const double *q = b.df_node(c)) {
     double mom[4];
     direct_forcing(rho, j[0], j[1], j[2], F[0], F[1], F[2], q[0], q[1], q[2], q[3], mom);
-    for (int k = 0; k < 4; ++k) const_cast<double *>(q)[4 + k] = mom[k];
+    for (int k = 0; k < 4; ++k) const_cast<double *>(q)[k] = mom[k];    // over A and B
   }
   const double inv = 1.0 / rho;
   const double ux = (j[0] + 0.5 * F[0]) * inv, uy = (j[1] + 0.5 * F[1]) * inv,

@@ -147,11 +147,12 @@ void DirectForcing::before_stream(Fluid &fluid)
     // one (a plain resize holds both, a transient of the whole pool: 83 MB, 19 B per cell, on
     // the N = 2000 main job), with 1/8 headroom so that a growing contact zone reallocates rarely.
     std::vector<double> &pool = blocks[bi].df_pool;
-    if (8 * total > pool.capacity()) {
+    constexpr std::size_t kSlot = Block::kDfSlot;
+    if (kSlot * total > pool.capacity()) {
       std::vector<double>().swap(pool);
-      pool.reserve(8 * total + total);
+      pool.reserve(kSlot * total + kSlot * total / 8);
     }
-    pool.resize(8 * total);
+    pool.resize(kSlot * total);
     fill_block(blocks[bi], bi);
   }
   for (unsigned char f : outside_) stats_.particles_outside_liquid += f;
@@ -328,59 +329,48 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
         const int xhi = c0 + static_cast<std::size_t>(xb - xa) < chi ? xb : xa + static_cast<int>(chi - 1 - c0);
         for (int x = xlo; x <= xhi; ++x) {
           const std::size_t c = c0 + static_cast<std::size_t>(x - xa);
-          double *q = P + 8 * (g0 + static_cast<std::size_t>(x - xa));
+          double *q = P + Block::kDfSlot * (g0 + static_cast<std::size_t>(x - xa));
           const std::uint8_t ty = b.type(c);
-          double w = 1.0;
           if (ty == kLiquid) {
             ++nl;
           } else if (ty == kInterface) {
-            w = opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
             ++ni;
             outside = 1;
           } else {
             ++ns;
             outside = 1;
-            q[0] = 0.0;    // no fluid to push: no weight, no slot
-            continue;
+            continue;    // no fluid to push: no weight, no slot
           }
           // A node of weight 0 (an interface cell with fill <= 0) adds exactly +-0 to every sum
           // (A, B, the loads and the immersion, none of which can be -0): no slot either.
-          if (!(w > 0.0)) {
-            q[0] = 0.0;
-            continue;
-          }
+          const double w = node_weight(b, c);
+          if (!(w > 0.0)) continue;
           const double rx = x + o.x - bx.cen[0];
           const double u[3] = {u0, p.v[1] + (p.omega[2] * rx - om0rz), p.v[2] + (om0ry - p.omega[1] * rx)};    // u_p at the node
           const std::int32_t s = S[c];
           if (s == 0) {
             const std::size_t g = g0 + static_cast<std::size_t>(x - xa);
             S[c] = static_cast<std::int32_t>(g + 1);
-            // A = 0.0 + w, B = 0.0 + w u_p (the same additions as onto a cleared cell), then this
-            // node's own weight and "not shared" until the kernel overwrites them (and the last
-            // two values) with the moments. The whole 64-byte slot in streaming stores: the pool
-            // (90 MB on the N = 2000 job) is far beyond the caches, and a plain store would first
-            // read each line from memory.
+            // A = 0.0 + w, B = 0.0 + w u_p (the same additions as onto a cleared cell), until the
+            // kernel overwrites them with the moments. In streaming stores: the pool (45 MB on the
+            // N = 2000 job) is far beyond the caches, a particle's slots are consecutive (whole
+            // lines), and a plain store would first read each line from memory.
             const double q0 = 0.0 + w, q1 = 0.0 + w * u[0], q2 = 0.0 + w * u[1], q3 = 0.0 + w * u[2];
             if (stream) {
               _mm_stream_pd(q, _mm_set_pd(q1, q0));
               _mm_stream_pd(q + 2, _mm_set_pd(q3, q2));
-              _mm_stream_pd(q + 4, _mm_set_pd(0.0, w));
-              _mm_stream_pd(q + 6, _mm_setzero_pd());
             } else {
               q[0] = q0;
               q[1] = q1;
               q[2] = q2;
               q[3] = q3;
-              q[4] = w;
-              q[5] = 0.0;
             }
           } else {
             const std::size_t ps = static_cast<std::size_t>(s) - 1;
-            double *qp = P + 8 * ps;
-            if (qp[5] == 0.0) {    // the claiming node becomes a shared node too
-              qp[5] = 1.0;
-              sh.push_back(Shared{ps, qp[4], ps});
-            }
+            double *qp = P + Block::kDfSlot * ps;
+            // The claiming node becomes a shared node too, with its weight, which is the cell's
+            // as this node's (listed again by every later sharer: duplicates go after the sort).
+            sh.push_back(Shared{ps, w, ps});
             sh.push_back(Shared{g0 + static_cast<std::size_t>(x - xa), w, ps});
             qp[0] += w;
             for (int d = 0; d < 3; ++d) qp[1 + d] += w * u[d];
@@ -404,6 +394,8 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
     outside_thread_[t].clear();
   }
   std::sort(shb.begin(), shb.end(), [](const Shared &x, const Shared &y) { return x.node < y.node; });
+  shb.erase(std::unique(shb.begin(), shb.end(), [](const Shared &x, const Shared &y) { return x.node == y.node; }),
+            shb.end());
 }
 
 // Force and torque on particle k from the moments the kernel stored in the slots of its nodes:
@@ -471,6 +463,7 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
           const double vc0 = v[0] + (om[1] * rz - om[2] * ry), dc0 = dv[0] + (dw[1] * rz - dw[2] * ry);
           const V2 kom = {om[0] * rz, om[0] * ry}, kdw = {dw[0] * rz, dw[0] * ry};
           const V2 yz = {ry, rz}, ryy = {ry, ry}, rzz = {rz, rz};
+          const std::size_t c0 = b.index(sp[0], y, z);
           for (int x = sp[0]; x <= sp[1]; ++x, ++g) {
             const double rx = x + o.x - bx.cen[0];
             double w;
@@ -480,7 +473,10 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
               ms = sh->slot;
               ++sh;
             } else {
-              w = P[8 * g];    // A = 0.0 + w of the node's own slot, or 0: not forced
+              // the node's own weight (its slot's A before the kernel), 0 where not forced
+              const std::size_t c = c0 + static_cast<std::size_t>(x - sp[0]);
+              const std::uint8_t ty = b.type(c);
+              w = ty == kLiquid || ty == kInterface ? node_weight(b, c) : 0.0;
             }
             const V2 x1 = {rx, 1.0};
             n0 += x1;
@@ -489,7 +485,7 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
             const V2 ww = {w, w};
             w0 += ww * x1;
             wyz += ww * yz;
-            const double *mc = P + 8 * ms + 4;    // rho, u_f
+            const double *mc = P + Block::kDfSlot * ms;    // rho, u_f (over A, B)
             const double wr = w * mc[0];
             const V2 wr2 = {wr, wr}, rxx = {rx, rx};
             // (omega x r)_y,z = (om2 rx - om0 rz, om0 ry - om1 rx)

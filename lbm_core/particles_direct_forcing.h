@@ -29,8 +29,9 @@
 // PDFs once (a separate gather pass re-read 19 PDF rows per node from memory: 40 % of the
 // coupled benchmark) and needs no copy of the kernel's link rules here.
 //
-// Storage: only the forced nodes hold data (a 4-byte slot index per cell, a 64-byte slot per
-// node, each particle's nodes as row spans of 8 bytes per row), not 64 bytes for every cell.
+// Storage: only the forced nodes hold data (a 4-byte slot index per cell, a 32-byte slot per
+// node that the kernel overwrites with its moments, each particle's nodes as row spans of 8 bytes
+// per row), not 64 bytes for every cell.
 // Threads (OpenMP): row spans are found in parallel over particles; slots, A and B are written in
 // parallel over disjoint slabs of cells, each cell's contributions added in particle order
 // (overlapping particles included); loads are summed per particle by one thread in a fixed
@@ -59,6 +60,7 @@
 #include "fluid.h"
 #include "particles_types.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -155,6 +157,13 @@ class DirectForcing : public Coupling {
     double w;
     std::size_t slot;
   };
+  // The weight w of a forced node in cell c of liquid or interface type: 1 in liquid, the fill
+  // level clamped to [0, 1] in interface (1 without weight_interface_by_fill). One formula for
+  // the slots (before the kernel) and the loads (after it: the kernel changes neither).
+  double node_weight(const Block &b, std::size_t c) const
+  {
+    return b.type(c) == kInterface && opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+  }
   void span_particle(const Fluid &fluid, std::size_t k);
   void split_cells(std::size_t bi, std::size_t n, std::size_t nt);
   void fill_block(Block &b, std::size_t bi);

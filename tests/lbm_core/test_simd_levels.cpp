@@ -42,7 +42,7 @@ Fields fields_of(Fluid &fluid)
     std::vector<double> dfm(4 * b.ncells(), 0.0);
     for (std::size_t c = 0; c < b.ncells(); ++c)
       if (const double *q = b.df_node(c))
-        for (int k = 0; k < 4; ++k) dfm[4 * c + k] = q[4 + k];
+        for (int k = 0; k < 4; ++k) dfm[4 * c + k] = q[k];    // rho, u_f over A, B
     out.push_back(dfm);
     std::vector<double> fl(b.flags.begin(), b.flags.end());
     out.push_back(fl);
@@ -74,13 +74,20 @@ Fields tank_run(PdfPrecision precision = PdfPrecision::kDouble)
       b.node_force[c] = 1e-5 * static_cast<double>(c % 7);
       b.node_force[2 * n + c] = -2e-6 * static_cast<double>(c % 5);
       if (c % 11 == 3) {    // a slot of its own: A, B
-        b.df_slot[c] = static_cast<std::int32_t>(b.df_pool.size() / 8 + 1);
-        b.df_pool.insert(b.df_pool.end(), {0.25 + 0.05 * static_cast<double>(c % 3), 1e-3, 0.0, -2e-3, 0, 0, 0, 0});
+        b.df_slot[c] = static_cast<std::int32_t>(b.df_pool.size() / Block::kDfSlot + 1);
+        b.df_pool.insert(b.df_pool.end(), {0.25 + 0.05 * static_cast<double>(c % 3), 1e-3, 0.0, -2e-3});
       }
     }
   }
+  // The kernel overwrites A, B with its moments: set them again before every step, as
+  // DirectForcing would.
+  std::vector<std::vector<double>> coef;
+  for (const Block &b : fluid->blocks()) coef.push_back(b.df_pool);
   FreeSurfaceStepper st(*fluid);
-  for (int s = 0; s < 40; ++s) st.step();
+  for (int s = 0; s < 40; ++s) {
+    for (std::size_t bi = 0; bi < coef.size(); ++bi) fluid->blocks()[bi].df_pool = coef[bi];
+    st.step();
+  }
   return fields_of(*fluid);
 }
 

@@ -64,9 +64,9 @@ RunResult run_with_threads(int threads)
   RunResult r{df.loads(), bb.loads(), {}, df.stats()};
   // The fluid state the forcing produced: direct-forcing coefficients and every interior PDF.
   for (const Block &b : fluid->blocks()) {
-    for (std::size_t c = 0; c < b.ncells(); ++c) {    // A, B and the moments of every forced cell
+    for (std::size_t c = 0; c < b.ncells(); ++c) {    // the moments of every forced cell
       const double *q = b.df_node(c);
-      for (int k = 0; k < 8; ++k) r.node_force.push_back(q ? q[k] : 0.0);
+      for (std::size_t k = 0; k < Block::kDfSlot; ++k) r.node_force.push_back(q ? q[k] : 0.0);
     }
     const Int3 e = b.extent();
     for (int z = 0; z < e.z; ++z)

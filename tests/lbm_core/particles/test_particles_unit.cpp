@@ -224,7 +224,7 @@ TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
   const Block &b = fluid->blocks()[0];
   const std::size_t n = b.ncells();
   int nodes = 0, on_plate = 0;
-  double worst = 0.0;
+  double worst = 0.0, worst_u = 0.0, slip = 0.0;
   const Int3 e = b.extent();
   for (int z = 0; z < e.z; ++z)
     for (int y = 0; y < e.y; ++y)
@@ -236,21 +236,30 @@ TEST(ParticlesUnit, DirectForcingDeadBeatNextToMovingSolid)
         on_plate += z == 4;
         const double r[3] = {x - sp.x[0], y - sp.x[1], z - sp.x[2]};
         const double up[3] = {sp.v[0] - sp.omega[2] * r[1], sp.v[1] + sp.omega[2] * r[0], sp.v[2]};
-        const double rho = q[4];
+        const double rho = q[0];    // the kernel's moments over A, B: rho, u_f
         double j[3] = {0, 0, 0};
         for (int i = 0; i < d3q19::kQ; ++i) {
           j[0] += d3q19::kCx[i] * b.f(i, c);
           j[1] += d3q19::kCy[i] * b.f(i, c);
           j[2] += d3q19::kCz[i] * b.f(i, c);
         }
-        for (int d = 0; d < 3; ++d)
+        // Fluid::sample() reports the velocity the collision saw, the reaction included: at a
+        // node of one particle (u_f + u_p)/2 (u_p itself would mean the reaction was left out).
+        const CellSample smp = fluid->sample(b, c);
+        for (int d = 0; d < 3; ++d) {
           worst = std::max(worst, std::abs(j[d] - (rho * up[d] + 0.5 * p.rho0 * p.gravity[d])));
+          worst_u = std::max(worst_u, std::abs(smp.u[d] - 0.5 * (q[1 + d] + up[d])));
+          slip = std::max(slip, std::abs(q[1 + d] - up[d]));
+        }
       }
   (void)n;
-  std::printf("[ measured ] dead-beat forcing: %d nodes (%d next to the moving plate), max |j* - rho u_p - F/2| %.2e\n",
-              nodes, on_plate, worst);
+  std::printf("[ measured ] dead-beat forcing: %d nodes (%d next to the moving plate), max |j* - rho u_p - F/2| %.2e; "
+              "sampled velocity: max |u - (u_f + u_p)/2| %.2e, max |u_f - u_p| %.2e\n",
+              nodes, on_plate, worst, worst_u, slip);
   EXPECT_GT(on_plate, 5);
-  EXPECT_LT(worst, 1e-15);    // round-off of O(1e-2) momenta
+  EXPECT_LT(worst, 1e-15);      // round-off of O(1e-2) momenta
+  EXPECT_LT(worst_u, 1e-15);    // the same
+  EXPECT_GT(slip, 1e-3);        // u_f and u_p differ: the check can fail
 }
 
 // Direct forcing near the surface: gas nodes are skipped, interface nodes weighted by fill and
