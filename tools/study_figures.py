@@ -22,6 +22,8 @@ import os
 import re
 import sys
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lbfs_analysis as la  # noqa: E402
 
@@ -117,27 +119,25 @@ def figures(results, found):
 
 
 def persistence(name, dat):
-    """Fig. 8: the diagram at the snapshot nearest 0.1 tau after impact, and TP0/N with the
-    contact force on the impactor against t/tau from impact."""
+    """Fig. 8: TP0/N with the contact force on the impactor against t/tau from impact, and the
+    diagram of the .persistence snapshot nearest the peak of that force (the paper's "0.1 tau
+    after impact" is its force peak; the impacts here peak later: examples/impact/README.md)."""
     stem = os.path.splitext(dat)[0]
     series, diagram = stem + "_persistence.dat", stem + ".persistence"
     if not os.path.isfile(series):
         return (name, "plot_persistence", None, f"{os.path.basename(series)}")
     d = la.read_series(dat, ("v_t", "v_zI"))
-    n = la.n_from_name(dat)
-    k = la.impact_index(d, la.PAPER_AI[n])
+    k = la.impact_index(d, la.PAPER_AI[la.n_from_name(dat)])
     t0 = float(d["v_t"][k])
     argv = ["--series", series, "--tp", "c_pers[2]", "--force", "v_Fcs", "--t0", f"{t0:.12g}"]
-    if os.path.isfile(diagram) and "TimeStep" in d:
-        # the snapshot steps of the dump local file, and the step of t0 + 0.1 tau in the series
+    ps = la.read_series(series, ("TimeStep", "v_t", "v_Fcs"))
+    if os.path.isfile(diagram):
         with open(diagram) as fh:
             lines = fh.read().split("\n")
         steps = [int(lines[i + 1]) for i, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP")]
-        target = t0 + la.IMPULSE_WINDOW
-        j = min(range(len(d["v_t"])), key=lambda i: abs(d["v_t"][i] - target))
-        want = d["TimeStep"][j]
+        peak = ps["TimeStep"][int(np.argmax(ps["v_Fcs"]))]
         if steps:
-            argv += ["--diagram", diagram, "--step", str(min(steps, key=lambda s: abs(s - want)))]
+            argv += ["--diagram", diagram, "--step", str(min(steps, key=lambda s: abs(s - peak)))]
     return (name, "plot_persistence", argv, "")
 
 

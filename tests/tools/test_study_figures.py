@@ -6,7 +6,8 @@ a_I = 4.5 is the paper's for N = 2000, and no dump is written, so the tool must 
 run at phi 0.54 alone; a _persistence.dat next to the authors' phi 0.54 run with a TP0/N peak
 planted 0.15 tau after the impact and a contact-force peak 0.10 tau after it, while the series
 starts 0.2 tau before the impact (the printed peak times must be measured from the impact, to
-one sample of 0.00707 tau); no sweep CSV. Expected: fig2/fig3/fig4 of the authors drawn, fig2
+one sample of 0.00707 tau), and a .persistence diagram file with snapshots every 100 steps, of
+which the one nearest the force peak (step 210) must be drawn; no sweep CSV. Expected: fig2/fig3/fig4 of the authors drawn, fig2
 and fig3 of the physical convention skipped (one phi), every fig5/6 skipped (no CSV), fig8
 drawn with the planted times, exit status 0; an unknown --only name is refused with the list.
 """
@@ -54,6 +55,12 @@ def main():
             fh.write("# TimeStep v_t c_pers[1] c_pers[2] c_pers[3] c_pers[4] c_pers[5] v_Fcs\n")
             for k in range(len(t)):
                 fh.write(f"{5 * k} {t[k]:.12g} 0 {tp[k]:.12g} 0 0 0 {fc[k]:.12g}\n")
+        # diagram snapshots every 100 steps: the force peak is at sample 28 + 14 (step 210),
+        # so the snapshot of step 200 must be drawn
+        with open(os.path.join(res, f"impact_N2000_phi0.54_mu1_u4.26{a}.persistence"), "w") as fh:
+            for step in range(0, 1000, 100):
+                fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS ff ff ff\n"
+                         f"0 30\n0 30\n0 24\nITEM: ENTRIES c_pers[1] c_pers[2]\n{step + 1} {step + 0.5}\n5 -1\n")
         r = subprocess.run([sys.executable, TOOL, "--results", res, "-o", out], capture_output=True, text=True)
         print(r.stdout, r.stderr)
         assert r.returncode == 0, r.returncode
@@ -76,6 +83,7 @@ def main():
                     if line and not line.startswith("#") and " " in line)
         assert abs(float(pers["t_peak_TP0N"]) - 0.15) <= DT, pers
         assert abs(float(pers["t_peak_force"]) - 0.10) <= DT, pers
+        assert pers["step"] == "200" and pers["TP0"] != "0.0", pers
         assert "study_figures: 5 drawn" in r.stdout, r.stdout    # fig2/3/4/8 authors, figB none
         bad = subprocess.run([sys.executable, TOOL, "--results", res, "-o", out, "--only", "fig9"],
                              capture_output=True, text=True)
