@@ -210,7 +210,7 @@ template <class S> inline void store_cell(S *out, std::size_t n, std::size_t c, 
   } else {
     double others = 0.0;
     for (int i = 1; i < kQ; ++i) {
-      const S v = static_cast<S>(f[i] - kW[i]);
+      const S v = PdfCodec<S>::store(f[i], i);
       out[i * n + c] = v;
       others += static_cast<double>(v);
     }

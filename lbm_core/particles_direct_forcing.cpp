@@ -343,7 +343,7 @@ void DirectForcing::fill_block(Block &b, std::size_t bi)
           }
           // A node of weight 0 (an interface cell with fill <= 0) adds exactly +-0 to every sum
           // (A, B, the loads and the immersion, none of which can be -0): no slot either.
-          const double w = node_weight(b, c);
+          const double w = node_weight(b, c, ty);
           if (!(w > 0.0)) continue;
           const double rx = x + o.x - bx.cen[0];
           const double u[3] = {u0, p.v[1] + (p.omega[2] * rx - om0rz), p.v[2] + (om0ry - p.omega[1] * rx)};    // u_p at the node
@@ -475,8 +475,7 @@ void DirectForcing::sum_loads_impl(const Fluid &fluid, std::size_t k)
             } else {
               // the node's own weight (its slot's A before the kernel), 0 where not forced
               const std::size_t c = c0 + static_cast<std::size_t>(x - sp[0]);
-              const std::uint8_t ty = b.type(c);
-              w = ty == kLiquid || ty == kInterface ? node_weight(b, c) : 0.0;
+              w = node_weight(b, c, b.type(c));
             }
             const V2 x1 = {rx, 1.0};
             n0 += x1;

@@ -157,12 +157,15 @@ class DirectForcing : public Coupling {
     double w;
     std::size_t slot;
   };
-  // The weight w of a forced node in cell c of liquid or interface type: 1 in liquid, the fill
-  // level clamped to [0, 1] in interface (1 without weight_interface_by_fill). One formula for
-  // the slots (before the kernel) and the loads (after it: the kernel changes neither).
-  double node_weight(const Block &b, std::size_t c) const
+  // The weight w of a particle node in cell c of type ty: 1 in liquid, the fill level clamped to
+  // [0, 1] in interface (1 without weight_interface_by_fill), 0 in gas and solid (not forced).
+  // One rule for the slots (before the kernel) and the loads (after it: the kernel changes
+  // neither type nor fill).
+  double node_weight(const Block &b, std::size_t c, std::uint8_t ty) const
   {
-    return b.type(c) == kInterface && opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
+    if (ty == kLiquid) return 1.0;
+    if (ty != kInterface) return 0.0;
+    return opt_.weight_interface_by_fill ? std::clamp(b.fill[c], 0.0, 1.0) : 1.0;
   }
   void span_particle(const Fluid &fluid, std::size_t k);
   void split_cells(std::size_t bi, std::size_t n, std::size_t nt);
