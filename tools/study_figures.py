@@ -26,6 +26,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lbfs_analysis as la  # noqa: E402
+from plot_persistence import read_dump_local  # noqa: E402
 
 TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NAME = re.compile(r"^impact_N(\d+)_phi([0-9.]+)_mu([0-9.]+)_u([0-9.]+)(?:_(authors|physical)_(authors|consistent))?\.dat$")
@@ -132,12 +133,9 @@ def persistence(name, dat):
     argv = ["--series", series, "--tp", "c_pers[2]", "--force", "v_Fcs", "--t0", f"{t0:.12g}"]
     ps = la.read_series(series, ("TimeStep", "v_t", "v_Fcs"))
     if os.path.isfile(diagram):
-        with open(diagram) as fh:
-            lines = fh.read().split("\n")
-        steps = [int(lines[i + 1]) for i, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP")]
+        steps = [step for step, _ in read_dump_local(diagram)]
         peak = ps["TimeStep"][int(np.argmax(ps["v_Fcs"]))]
-        if steps:
-            argv += ["--diagram", diagram, "--step", str(min(steps, key=lambda s: abs(s - peak)))]
+        argv += ["--diagram", diagram, "--step", str(min(steps, key=lambda s: abs(s - peak)))]
     return (name, "plot_persistence", argv, "")
 
 
@@ -172,19 +170,21 @@ def main(argv=None):
             continue
         target = os.path.join(a.out, name + ".png")
         buf = io.StringIO()
+        error = None
         try:
             with contextlib.redirect_stdout(buf):
                 __import__(module).main(args + ["-o", target])
+        except SystemExit as e:    # a figure command's sys.exit: an error unless code 0
+            error = e if e.code not in (0, None) else None
+        except Exception as e:     # a figure command's error: report it, go on
+            error = e
+        if error is None:
             status = "drawn"
             drawn.append(name)
-        except (Exception, SystemExit) as e:    # a figure command's error: report it, go on
-            if isinstance(e, SystemExit) and e.code in (0, None):
-                drawn.append(name)
-                status = "drawn"
-            else:
-                buf.write(f"\nFAILED: {e}\n")
-                failed.append(name)
-                status = f"FAILED ({e})"
+        else:
+            buf.write(f"\nFAILED: {error}\n")
+            failed.append(name)
+            status = f"FAILED ({error})"
         with open(os.path.join(a.out, name + ".txt"), "w") as fh:
             fh.write(f"# {module}.py {' '.join(args)}\n" + buf.getvalue())
         print(f"{name}: {status} -> {target}")

@@ -9,7 +9,8 @@ starts 0.2 tau before the impact (the printed peak times must be measured from t
 one sample of 0.00707 tau), and a .persistence diagram file with snapshots every 100 steps, of
 which the one nearest the force peak (step 210) must be drawn; no sweep CSV. Expected: fig2/fig3/fig4 of the authors drawn, fig2
 and fig3 of the physical convention skipped (one phi), every fig5/6 skipped (no CSV), fig8
-drawn with the planted times, exit status 0; an unknown --only name is refused with the list.
+drawn with the planted times, exit status 0; then a sweep CSV without rows: its figures fail
+and are reported, the rest drawn, exit status 1; an unknown --only name is refused with the list.
 """
 import os
 import re
@@ -85,6 +86,15 @@ def main():
         assert abs(float(pers["t_peak_force"]) - 0.10) <= DT, pers
         assert pers["step"] == "200" and pers["TP0"] != "0.0", pers
         assert "study_figures: 5 drawn" in r.stdout, r.stdout    # fig2/3/4/8 authors, figB none
+        # a figure command that fails (a sweep CSV without rows) is reported, the others still
+        # drawn, and the exit status is 1
+        with open(os.path.join(res, "sweep_N1200_authors.csv"), "w") as fh:
+            fh.write("phi,mu,u0,N,conv,rebound\n")
+        r = subprocess.run([sys.executable, TOOL, "--results", res, "-o", out], capture_output=True, text=True)
+        print(r.stdout, r.stderr)
+        assert r.returncode == 1, r.returncode
+        assert "fig5_authors: FAILED" in r.stdout and "fig2_authors: drawn" in r.stdout, r.stdout
+        assert "FAILED" in open(os.path.join(out, "fig5_authors.txt")).read()
         bad = subprocess.run([sys.executable, TOOL, "--results", res, "-o", out, "--only", "fig9"],
                              capture_output=True, text=True)
         assert bad.returncode != 0 and "unknown figure(s) fig9" in bad.stderr and "fig2_authors" in bad.stderr, bad
